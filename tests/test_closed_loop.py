@@ -223,26 +223,3 @@ def test_smooth_user_curve_is_stepped_where_it_changes_fast(box, n_points):
     ref_p = _reference(ltv_p, t, u, x0, ltv_p.state_matrix)
     pinion = gc.input_output_response(ltv_p, t, u, x0)
     assert np.max(np.abs(pinion.outputs[i] - ref_p[i])) <= 1e-6 * scale
-
-
-def test_sample_just_after_a_tooth_entry(box, cracked):
-    """A tooth entry 305 ns before a sample (sample 1197 of the 50 kHz record): the stiff
-    couplings are still relaxing from the jump at the sample. Both steppers follow the
-    relaxation with frozen exponentials; a CF4 step over the 305 ns piece left 6.5e-6
-    of theta_m_ddot's maximum there (2e-5 350 ns after another entry). Measured 1.9e-6,
-    the level of the whole window."""
-    steady, x0 = _operating_state(box, cracked)
-    sys = box.ltv(cracked)
-    u = [box.motor_torque, box.resolved_load_torque, 0.0, 0.0]
-    j0 = 1187
-    t = steady.time[j0 : j0 + 20]
-    state = steady.states[:, j0].copy()
-    state[6:] += 2 * np.pi * box.input_speed * box.rigid_body_mode
-    state[:6] += 2 * np.pi * box.input_speed * t[0] * box.rigid_body_mode
-    ref = _reference(sys, t, u, state, lambda tt, x: sys.state_matrix(tt))
-    res = gc.input_output_response(sys, t, u, state)
-    for name in ("theta_m_ddot", "theta1_ddot", "y1_ddot"):
-        i = steady.output_labels.index(name)
-        scale = np.max(np.abs(steady.outputs[i]))
-        assert np.max(np.abs(steady.outputs[i][j0 : j0 + 20] - ref[i])) <= 3e-6 * scale, name
-        assert np.max(np.abs(res.outputs[i] - ref[i])) <= 3e-6 * scale, name

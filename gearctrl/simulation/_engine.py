@@ -11,7 +11,7 @@ method is described in :mod:`gearctrl.simulation.ltv` and ``docs/simulation.md``
 - :class:`_ExpTable`: exponentials ``exp(tau A(k))`` interpolated in ``k`` on Chebyshev
   points, checked to ``_INTERP_TOL``;
 - :func:`_make_grid` / :func:`_interval_grid`: the CF4 substeps of each interval, cut at
-  the stiffness jumps, with the stiff tails of :func:`_stiff_tails`;
+  the stiffness jumps, with the stiff tail of :func:`_stiff_tails`;
 - :func:`_grid_maps`, :class:`_Blocks`: maps composed blockwise, then filled in;
 - :func:`_steady_state`: the periodic state from the monodromy matrix;
   :func:`_spectral_radius`: its largest multiplier modulus.
@@ -61,8 +61,9 @@ _SAME_RTOL = 1e-13
 
 _N_AUG = 11  # 10 reduced states + 1 for the constant forcing
 
-_FROZEN = -2
-"""Piece kind: one exponential of its own length, frozen at its midpoint stiffness."""
+_TAILS = -3
+"""Piece kind of a cut interval: the tail of the sample instant, or a short last piece
+after a jump, as one map to first order in the stiffness slope (-1: a CF4 piece)."""
 
 _REPEAT_QUANTUM = 2.0**-36
 """Stiffness values of two intervals this close (relative to the largest) make the same
@@ -287,9 +288,8 @@ class _ExpTable:
         kappa = np.asarray(kappa, dtype=float)
         shape = kappa.shape
         kappa = kappa.ravel()
-        size = self.a0.shape[0]
         if self.table is not None and self.nodes is None:
-            out = np.broadcast_to(self.table[0], (kappa.size, size, size)).copy()
+            out = np.broadcast_to(self.table[0], (kappa.size, *self.table.shape[1:])).copy()
         elif self.table is None:  # pragma: no cover
             out = self._expm(kappa)
         else:
@@ -298,8 +298,69 @@ class _ExpTable:
             # the table spans the stiffness range it was built for; the clip only
             # removes round-off outside [-1, 1], never a real extrapolation
             weights = _cheb_weights(np.clip(x, -1.0, 1.0), self.nodes)
-            out = (weights @ self.table.reshape(self.nodes.size, -1)).reshape(-1, size, size)
-        return out.reshape(*shape, size, size)
+            out = (weights @ self.table.reshape(self.nodes.size, -1)).reshape(
+                -1, *self.table.shape[1:])
+        return out.reshape(*shape, *out.shape[1:])
+
+
+def _dyson_terms(a0: np.ndarray, a1: np.ndarray, tau: float | np.ndarray,
+                 kappa: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``T0, T1`` (n, N, N) of the map over ``tau`` [s] with the stiffness
+    ``kappa + (s - tau / 2) kdot``: ``T0 + kdot T1`` to first order (see
+    :class:`_TailTable`). ``tau`` is one length or one per ``kappa``."""
+    size = a0.shape[0]
+    tau = np.broadcast_to(np.asarray(tau, dtype=float), kappa.shape)
+    a = a0[None] + kappa[:, None, None] * a1[None]
+    block = np.zeros((kappa.size, 3 * size, 3 * size))
+    for i in range(3):
+        block[:, i * size : (i + 1) * size, i * size : (i + 1) * size] = a
+    block[:, :size, size : 2 * size] = a1[None]
+    block[:, size : 2 * size, 2 * size :] = np.eye(size)[None]
+    full = _expm_balanced(tau[:, None, None] * block)
+    # block (1, 2): int exp((L - s) A) A1 exp(s A) ds; block (1, 3): the same with s
+    t1 = full[:, :size, 2 * size :] - 0.5 * tau[:, None, None] * full[:, :size, size : 2 * size]
+    return full[:, :size, :size], t1
+
+
+class _TailTable(_ExpTable):
+    """The map over the tail that ends a sample interval, exact to first order in the
+    stiffness slope across it.
+
+    Over the ``length`` [s] of the tail (:func:`_stiff_tails`, 93 ns here) the
+    stiffness is ``k(s) = kbar + (s - length / 2) kdot``. The map is the time-ordered
+    exponential, to first order in ``kdot`` (the Dyson series):
+    ``T0 + kdot T1`` with ``T0 = exp(length A(kbar))`` and
+    ``T1 = int_0^length exp((length - s) A) A1 exp(s A) (s - length / 2) ds``. Both come
+    from one exponential of the block-triangular ``[[A, A1, 0], [0, A, I], [0, 0, A]]``
+    (Van Loan 1978): its blocks (1, 2) and (1, 3) are that integral without and with the
+    weight ``s``. The first order is what places each stiff mode on its equilibrium as
+    it lags the moving stiffness, physically by ``1 / rate``; frozen steps would put it
+    on the equilibrium of the stiffness they hold. Over 0.1 us the stiffness moves by
+    < 1e-4 of itself even on a steep ramp, so the neglected second order is < 1e-8 of the
+    map. ``T0`` and ``T1`` are entire in ``kbar`` and tabulated together on Chebyshev
+    points, as :class:`_ExpTable` does for one exponential.
+    """
+
+    def _expm(self, kappa: np.ndarray) -> np.ndarray:
+        """``[T0 | T1]`` (n, N, 2N) at stiffness values ``kappa`` (n,)."""
+        return np.concatenate(_dyson_terms(self.a0, self.a1, self.tau, kappa), axis=2)
+
+    def product(self, kbar: np.ndarray, kdot: np.ndarray) -> np.ndarray:
+        """The tail's maps (n, N, N) at centre stiffnesses ``kbar`` (n,) and slopes
+        ``kdot`` (n,) [N/m per s]."""
+        size = self.a0.shape[0]
+        kbar, kdot = np.asarray(kbar, dtype=float), np.asarray(kdot, dtype=float)
+        if self.nodes is None:  # one stiffness value, or the direct fall-back
+            both = self(kbar)
+            return both[..., :size] + kdot[..., None, None] * both[..., size:]
+        # T0 and T1 interpolated with the same weights in one product: rows of the
+        # stacked table are the nodes' T0, then their T1
+        stacked = np.concatenate([self.table[..., :size].reshape(self.nodes.size, -1),
+                                  self.table[..., size:].reshape(self.nodes.size, -1)])
+        x = (2.0 * kbar - (self.lo + self.hi)) / (self.hi - self.lo)
+        w = _cheb_weights(np.clip(x, -1.0, 1.0), self.nodes)
+        return (np.concatenate([w, w * kdot[:, None]], axis=1) @ stacked).reshape(
+            -1, size, size)
 
 
 # Pade [13/13] numerator coefficients and the scaling threshold theta_13 (Higham 2005)
@@ -384,31 +445,35 @@ def _direct_expm(model: _Reduced, tau: np.ndarray, kappa: np.ndarray) -> np.ndar
 
 
 def _stiff_tails(a: np.ndarray, substep: float) -> tuple[float, ...]:
-    """[s] Lengths of the frozen-stiffness tail steps that end every sample interval.
+    """[s] The tail that ends every sample interval: ``(10 / rate,)`` for the slowest
+    stiff rate, or ``()`` when no mode is stiff at this substep.
 
     Within a CF4 substep much longer than ``1 / rate`` a stiff mode relaxes to the
     equilibrium of the averaged matrix, which belongs to the instant ``5/6`` of the way
     through the substep, not to its end: the state at the sample is right in its slow
     part but its stiff part lags by ``substep / 6``, and the accelerations of the
     coordinates tied by the stiff coupling damping (``theta1 - theta_m`` relaxes at
-    1.4e9 1/s) come out wrong at 1e-3 of their size. So every interval ends with one
-    short exponential per stiff rate, longest first, of length ``20 / rate`` and frozen at
-    its midpoint stiffness: each stiff mode relaxes to its equilibrium within ``10 / rate``
-    of the sample instant. Only rates with ``rate * substep > 400`` get a tail (the tails
-    then take < 5 % of the interval); rates within a factor 4 share one. ``a`` is the
-    state matrix at a reference stiffness (the stiff rates, from the coupling damping,
-    barely depend on the mesh stiffness, so one value serves the whole revolution).
+    1.4e9 1/s, ``theta2 - theta_b`` at 1.1e8 1/s) come out wrong at 1e-3 of their size.
+    So every interval ends with a tail of ``10 / rate`` stepped by one map exact to first
+    order in the stiffness slope (:class:`_TailTable`): within it every stiff mode
+    forgets CF4's lag (``exp(-10)`` of it, for the slowest) and settles where the
+    physics puts it, ``1 / rate`` behind its moving equilibrium.
+
+    Rates with ``rate * substep > 40`` count as stiff (the tail then takes at most a
+    quarter of a substep). ``a`` is the state matrix at a reference stiffness (the stiff
+    rates, from the coupling damping, barely depend on the mesh stiffness, so one value
+    serves the whole revolution).
+
+    Measured on the cracked baseline against a stiff reference that resolves the shaft
+    accelerations (``tests/test_stiff_accuracy.py``): 2e-9 to 2e-8 of their maxima.
+    The former tails, one frozen exponential of ``20 / rate`` per stiff rate, settled
+    each mode on the equilibrium of their midpoint, ``10 / rate`` back: 2e-6 to 8e-6,
+    and with a threshold of 400 the 1.1e8 1/s mode got none below 3.7 us substeps
+    (``theta_b_ddot`` 4.9e-5 wrong on the steady state's 3.3 us substeps).
     """
-    # Decay rates of the modes, slowest first; a rate within 4 times the last one that
-    # got a tail shares that tail.
     rates = np.sort(-np.linalg.eigvals(a).real)
-    tails: list[float] = []
-    last = 0.0
-    for rate in rates:
-        if rate * substep > 400.0 and rate > 4.0 * last:
-            tails.append(20.0 / rate)
-            last = rate
-    return tuple(tails)  # longest (slowest stiff rate) first
+    stiff = rates[rates * substep > 40.0]
+    return (10.0 / float(stiff[0]),) if stiff.size else ()
 
 
 @dataclass(frozen=True)
@@ -417,7 +482,8 @@ class _Grid:
 
     An unsplit interval takes ``substeps`` CF4 steps over ``step - sum(tails)``, then the
     frozen tails. An interval holding a breakpoint is cut into pieces there, one CF4 step
-    each; its last piece ends with the tails when it is long enough.
+    each; its last piece ends with the tail when it is long enough (twice as long as
+    the tail), and is one map of the tail's kind (``_TAILS``) otherwise.
     """
 
     starts: np.ndarray  # (n,) [rev]
@@ -428,7 +494,7 @@ class _Grid:
     piece_owner: np.ndarray  # (n_pieces,) interval of each piece, pieces in time order
     piece_start: np.ndarray  # (n_pieces,) [rev]
     piece_length: np.ndarray  # (n_pieces,) [rev]
-    piece_tail: np.ndarray  # (n_pieces,) tail index, -1 for a CF4 piece, _FROZEN
+    piece_tail: np.ndarray  # (n_pieces,) -1 for a CF4 piece, _TAILS (see there)
 
 
 def _repeated_breaks(breaks: np.ndarray, jump: np.ndarray, lo: float, hi: float,
@@ -469,6 +535,19 @@ def _make_grid(
         allb, alljump = _repeated_breaks(breaks, jump, starts.min(), starts.max() + step)
         first = np.searchsorted(allb, starts + tol, side="right")
         count = np.searchsorted(allb, starts + step - tol, side="left") - first
+        # A kink within two tails of the interval end is not cut at: the tail's map
+        # steps across it (a linear stiffness through the kink errs by far less than
+        # the cut would). Cut there, the last piece would be too short for the tail,
+        # and the stiff modes would reach the sample on the lagging equilibrium of a
+        # CF4 step (on the steep ramps of a coarsely sampled curve, cut every 0.8 us:
+        # 2e-4 of theta_b_ddot's maximum).
+        for _ in range(int(count.max(initial=0))):
+            last = first + count - 1
+            drop = (count > 0) & (allb[np.maximum(last, 0)] > starts + step - 2.0 * tail_total)
+            drop &= ~alljump[np.maximum(last, 0)]
+            if not drop.any():
+                break
+            count = count - drop
     else:
         allb = np.empty(0)
         alljump = np.empty(0, dtype=bool)
@@ -481,7 +560,6 @@ def _make_grid(
     if idx.size:
         cnt = count[idx]
         n_cut = int(cnt.max())
-        last_jump = alljump[first[idx] + cnt - 1]  # the last cut of the interval jumps
         # Each split interval's cut points in a row: its start, the breaks inside it (sorted),
         # its end; inf pads the rows of intervals with fewer breaks.
         cuts = np.full((idx.size, n_cut + 2), np.inf)
@@ -493,39 +571,26 @@ def _make_grid(
         for j in range(n_cut + 1):
             ok = cnt >= j
             a, b = cuts[ok, j], cuts[ok, j + 1]
+            last = cnt[ok] == j
             # only the last piece ends at the sample instant, so only it gets the stiff
             # tails (and only when it is long enough to hold them twice over)
-            with_tail = (cnt[ok] == j) & (b - a > 2.0 * tail_total) & (tail_total > 0.0)
-            # A jump within two tails of the interval end: the stiff modes are still
-            # relaxing from it at the sample, and a CF4 step over the short last piece
-            # would put them on the equilibrium of its averaged matrix (5e-6 of
-            # theta_m_ddot's maximum 300 ns after a tooth entry). Over so short a piece
-            # the stiffness barely moves: frozen exponentials, ending with the shorter
-            # tails, follow the relaxation as it is. After a kink (no jump) the stiff
-            # modes sit on their moving equilibrium and CF4 keeps them there; a frozen
-            # step would not, on a steep ramp.
-            short = (cnt[ok] == j) & ~with_tail & (tail_total > 0.0) & last_jump[ok]
+            with_tail = last & (b - a > 2.0 * tail_total) & (tail_total > 0.0)
+            # A jump within two tails of the interval end (kinks there are not cut at):
+            # the stiff modes are still relaxing from it at the sample, and a CF4 step
+            # over the short last piece would put them on the equilibrium of its
+            # averaged matrix (5e-6 of theta_m_ddot's maximum 300 ns after a tooth
+            # entry). The whole piece is one map of the tails' kind instead: exact for
+            # the relaxation, to first order in the stiffness slope.
+            short = last & ~with_tail & (tail_total > 0.0)
             b_main = np.where(with_tail, b - tail_total, b)
             # The -1e-9 keeps a piece that is an exact multiple of piece_step from gaining an
             # extra substep through rounding.
             n_sub = np.maximum(1, np.ceil((b_main - a) / piece_step - 1e-9)).astype(int)
             n_sub[short] = 0
-            if short.any():
-                piece = (b - a)[short]
-                rest = piece - float(sum(tails[1:]))
-                fits = rest > 0.0
-                first_len = np.where(fits, rest, piece)
-                owner_l.append(idx[ok][short])
-                start_l.append(a[short])
-                length_l.append(first_len)
-                tail_l.append(np.full(piece.size, _FROZEN))
-                t0 = (a[short] + first_len)[fits]
-                for t in range(1, len(tails)):
-                    owner_l.append(idx[ok][short][fits])
-                    start_l.append(t0)
-                    length_l.append(np.full(t0.size, tails[t]))
-                    tail_l.append(np.full(t0.size, t))
-                    t0 = t0 + tails[t]
+            owner_l.append(idx[ok][short])
+            start_l.append(a[short])
+            length_l.append((b - a)[short])
+            tail_l.append(np.full(int(short.sum()), _TAILS))
             for q in range(int(n_sub.max(initial=0))):
                 sub = n_sub > q
                 length = (b_main - a)[sub] / n_sub[sub]
@@ -533,13 +598,11 @@ def _make_grid(
                 start_l.append(a[sub] + q * length)
                 length_l.append(length)
                 tail_l.append(np.full(length.size, -1))
-            t0 = b_main[with_tail]
-            for t, length in enumerate(tails):
-                owner_l.append(idx[ok][with_tail])
-                start_l.append(t0)
-                length_l.append(np.full(t0.size, length))
-                tail_l.append(np.full(t0.size, t))
-                t0 = t0 + length
+            # the tail as one piece: its map comes from _TailTable
+            owner_l.append(idx[ok][with_tail])
+            start_l.append(b_main[with_tail])
+            length_l.append(np.full(int(with_tail.sum()), tail_total))
+            tail_l.append(np.full(int(with_tail.sum()), _TAILS))
         owner = np.concatenate(owner_l)
         pstart = np.concatenate(start_l)
         # the pieces must compose in time order within each interval
@@ -588,10 +651,10 @@ def _interval_grid(
     jumps: np.ndarray | None = None,
     max_substep: float = _MAX_SUBSTEP,
 ) -> _Grid:
-    """Intervals [starts, starts + step] [rev] with their CF4 substeps and stiff tails.
+    """Intervals [starts, starts + step] [rev] with their CF4 substeps and stiff tail.
 
     ``speed`` [Hz], ``breaks`` [rev] the stiffness jumps within a revolution, ``k_ref``
-    [N/m] the stiffness that sets the stiff rates of the tails, ``jumps`` [rev] the breaks
+    [N/m] the stiffness that sets the stiff rates of the tail, ``jumps`` [rev] the breaks
     where the stiffness jumps (default all; the others are kinks), ``max_substep`` [s]
     the longest CF4 step (see :func:`_max_substep`).
     """
@@ -694,11 +757,12 @@ def _grid_maps(
     base = np.empty((n, _N_AUG, _N_AUG))
     overrides = []
 
-    # stiffness values: unsplit intervals at 2 m Gauss nodes and the tail midpoints
+    # stiffness values: unsplit intervals at 2 m Gauss nodes, then at a quarter and
+    # three quarters of the tail (their mean and slope give its map, _TailTable)
     regular = np.flatnonzero(~grid.split)
-    # Offsets of the tail midpoints from the interval start: the tails sit at the end of
-    # the interval, longest first.
-    tail_mid = grid.step - np.cumsum(tails[::-1])[::-1] + 0.5 * np.asarray(tails)
+    tail_total = float(sum(tails))
+    tail_mid = grid.step - tail_total + tail_total * np.array([0.25, 0.75]) if n_tail \
+        else np.empty(0)
     offsets = np.concatenate(
         [(np.arange(m)[:, None] + np.array([_C1, _C2])[None, :]).ravel() * main, tail_mid]
     )
@@ -729,10 +793,14 @@ def _grid_maps(
     owner = grid.piece_owner
     cf4 = grid.piece_tail == -1
     ps, pl = grid.piece_start, grid.piece_length
+    # stiffness at the Gauss nodes of a CF4 piece, the midpoint of a frozen one, and
+    # at a quarter and three quarters of a piece of the tail's kind (their mean and
+    # slope give its map)
+    inset = 0.25 * pl
     piece_pts = np.where(
         cf4[:, None],
         ps[:, None] + np.array([_C1, _C2])[None, :] * pl[:, None],
-        (ps + 0.5 * pl)[:, None],
+        np.column_stack([ps + inset, ps + pl - inset]),
     )
     k_pc = _stiffness_at(meshes, piece_pts, revolutions)  # (C, n_pieces, 2)
     if owner.size:
@@ -760,10 +828,16 @@ def _grid_maps(
         hi = max((float(v.max()) for v in values if v.size), default=0.0)
         return _ExpTable(model.a0, model.a1, tau / speed, lo, hi)
 
-    tail_tables = []
-    for t in range(n_tail):
-        sel = grid.piece_tail[pi] == t
-        tail_tables.append(table(tails[t], kr[:, 2 * m + t], k_pc[pc[sel], pi[sel], 0]))
+    # the tail of every sample instant: one table, over the centre stiffnesses of the
+    # unsplit intervals' tails and the cut intervals' tail pieces
+    if n_tail:
+        centres = [0.5 * (kr[:, 2 * m] + kr[:, 2 * m + 1])]
+        sel = (grid.piece_tail[pi] == _TAILS) & (np.abs(pl[pi] - tail_total)
+                                                   <= 1e-9 * tail_total)
+        centres.append(k_pc[pc[sel], pi[sel]].mean(axis=-1))
+        lo = min((float(c.min()) for c in centres if c.size), default=0.0)
+        hi = max((float(c.max()) for c in centres if c.size), default=0.0)
+        tail_table = _TailTable(model.a0, model.a1, tail_total / speed, lo, hi)
 
     # unsplit intervals: product of the exponentials in time order
     if ri.size:
@@ -776,8 +850,10 @@ def _grid_maps(
                 e = cf4_table(kap[:, j])
                 # Later exponentials multiply from the left (applied after the earlier ones).
                 prod = e if prod is None else e @ prod
-        for t in range(n_tail):
-            prod = tail_tables[t](kr[:, 2 * m + t]) @ prod
+        if n_tail:
+            k_in = kr[:, 2 * m : 2 * m + 2]
+            kdot = (k_in[:, 1] - k_in[:, 0]) / (0.5 * tail_total / speed)  # [N/m per s]
+            prod = tail_table.product(k_in.mean(axis=1), kdot) @ prod
         if repeat is not None:
             prod = prod[repeat]  # every interval of the work list gets its class's map
         n0 = int(np.count_nonzero(rc == 0))  # the work list is ordered by mesh
@@ -813,14 +889,20 @@ def _grid_maps(
             else:
                 # ka is applied first (the right factor), as _kappas orders them.
                 e_pc[sel_cf4] = _direct_expm(model, tau, kb) @ _direct_expm(model, tau, ka)
-        sel_frozen = grid.piece_tail[pi] == _FROZEN
-        if sel_frozen.any():
-            c, i = pc[sel_frozen], pi[sel_frozen]
-            e_pc[sel_frozen] = _direct_expm(model, pl[i] / speed, k_pc[c, i, 0])
-        for t in range(n_tail):
-            sel = grid.piece_tail[pi] == t
-            if sel.any():
-                e_pc[sel] = tail_tables[t](k_pc[pc[sel], pi[sel], 0])
+        # the tails, and the short last pieces after a jump: maps to first order in the
+        # stiffness slope, from the stiffness at a quarter and three quarters
+        sel = grid.piece_tail[pi] == _TAILS
+        if sel.any():
+            k_in = k_pc[pc[sel], pi[sel]]
+            kbar, length = k_in.mean(axis=-1), pl[pi[sel]]
+            kdot = (k_in[:, 1] - k_in[:, 0]) / ((length - 2 * inset[pi[sel]]) / speed)
+            whole = np.abs(length - tail_total) <= 1e-9 * tail_total  # the tabulated tails
+            e_tails = np.empty((kbar.size, _N_AUG, _N_AUG))
+            e_tails[whole] = tail_table.product(kbar[whole], kdot[whole])
+            if (~whole).any():
+                d0, d1 = _dyson_terms(model.a0, model.a1, length[~whole] / speed, kbar[~whole])
+                e_tails[~whole] = d0 + kdot[~whole, None, None] * d1
+            e_pc[sel] = e_tails
         # one product per (case, interval) pair of the work list
         pair_c, pair_g = np.nonzero(work_grp)
         pair_id = np.full((n_case, n_group), -1)

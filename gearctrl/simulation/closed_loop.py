@@ -28,11 +28,11 @@ How it works
 4. **Exact steps.** Each sample interval is cut at the stiffness jumps (tooth entries and
    exits), stepped by the fourth-order commutator-free Magnus scheme CF4 (two
    exponentials per substep of at most 5 us, 2.5 us with the pinion law, at the
-   Gauss-Legendre nodes), and ended by
-   short frozen exponentials that let the stiff coupling modes settle on the instant's
-   equilibrium. Exponentials of one length are interpolated in ``k`` on Chebyshev points
-   (an entire function of one scalar, checked to 1e-10); the cut pieces use a batched
-   Pade exponential.
+   Gauss-Legendre nodes), and ended by a short tail (93 ns here) whose map is exact to
+   first order in the stiffness slope: the stiff coupling modes settle there on the
+   equilibrium they physically lag. Exponentials of one length are interpolated in ``k``
+   on Chebyshev points (an entire function of one scalar, checked to 1e-10); the cut
+   pieces use a batched Pade exponential.
 5. **Recursion.** ``z_{j+1} = Phi_j z_j + gamma_j`` is evaluated blockwise (products
    inside blocks vectorised over blocks, then one short pass over blocks). At constant
    nominal speed the maps repeat with the sample grid and are computed for one grid
@@ -50,7 +50,11 @@ quintic Hermite interpolant of ``theta1`` and its two derivatives; tooth entries
 the instants that interpolant crosses them), until the angle changes by less than
 ``1e-9`` rad. The rigid rotation does not depend on ``k`` at all and the vibration
 angle only weakly, so this converges in a few passes; the count and the last change are
-reported in the result's ``message``.
+reported in the result's ``message``. The last pass's angle is then far closer to the
+fixed point than its change (each pass moves it about 500 to 2500 times less than the
+one before), but its stiffness came from the pass before: the change, not that
+estimate, bounds the outputs' error (stopping one pass early on the predicted error
+left 2.7e-6 of y1_ddot on the steep ramps of a 256-point curve).
 """
 
 from __future__ import annotations
@@ -70,11 +74,14 @@ from ._engine import (
     _A2,
     _C1,
     _C2,
+    _TAILS,
+    _dyson_terms,
     _ExpTable,
     _kappas,
     _max_substep,
     _repeated_breaks,
     _stiff_tails,
+    _TailTable,
 )
 from ._engine import _expm_balanced as _expm
 from .ltv import GearboxLTV
@@ -512,7 +519,7 @@ class _Constant:
 # Transition maps of sample intervals
 # =====================================================================================
 def _substeps(a: np.ndarray, dt: float, max_substep: float) -> tuple[int, float, tuple]:
-    """CF4 substeps of an interval ``dt`` [s]: their count, length and the stiff tails."""
+    """CF4 substeps of an interval ``dt`` [s]: their count, length and the stiff tail."""
     m = max(1, math.ceil(dt / max_substep - 1e-9))
     tails = _stiff_tails(a, dt / m)
     return m, (dt - sum(tails)) / m, tails
@@ -533,7 +540,7 @@ class _Stepper:
     tails: tuple[float, ...]
     k_range: tuple[float, float]
     max_substep: float
-    k_ref: float  # [N/m] the stiffness that sets the stiff rates of the tails
+    k_ref: float  # [N/m] the stiffness that sets the stiff rates of the tail
     tables: dict = field(default_factory=dict)  # exponential tables by length
     # cut pieces in whole substeps of the table's length plus a rest (the pinion law,
     # whose every pass cuts hundreds of intervals), or in equal substeps (the nominal
@@ -571,8 +578,9 @@ class _Stepper:
         return replace(self, dt=dt, substeps=m, h=h, tails=tails, tables={})
 
     def cost(self) -> int:
-        """Exponentials of one unsplit interval (each also one product)."""
-        return 2 * self.substeps + len(self.tails)
+        """Exponentials of one unsplit interval (each also one product; the tail is one
+        interpolated map)."""
+        return 2 * self.substeps + (1 if self.tails else 0)
 
     def maps(self, t0: np.ndarray, schedule: object) -> np.ndarray:
         """Augmented maps (n, N, N) of the intervals ``[t0, t0 + dt]``."""
@@ -583,10 +591,14 @@ class _Stepper:
         split = np.array([c.size > 0 for c in cuts], dtype=bool)
         regular = np.flatnonzero(~split)
         m, h, tails = self.substeps, self.h, self.tails
-        tail_starts = self.dt - np.cumsum(tails[::-1])[::-1]
+        tail_total = sum(tails)
         if regular.size:
             nodes = (np.arange(m)[:, None] + np.array([_C1, _C2])[None, :]).ravel() * h
-            points = np.concatenate([nodes, tail_starts + 0.5 * np.asarray(tails)])
+            # the tail's map takes the mean and the slope of the stiffness at a quarter
+            # and three quarters of it (_TailTable)
+            tail_points = self.dt - tail_total + tail_total * np.array([0.25, 0.75]) \
+                if tails else np.empty(0)
+            points = np.concatenate([nodes, tail_points])
             times = t0[regular][:, None] + points[None, :]
             k = schedule.k(times, owner[regular][:, None])
             ka, kb = _kappas(k[:, 0 : 2 * m : 2], k[:, 1 : 2 * m : 2])
@@ -596,8 +608,11 @@ class _Stepper:
                 for kap in (ka[:, j], kb[:, j]):
                     e = table(kap)
                     prod = e if prod is None else e @ prod
-            for i, tail in enumerate(tails):
-                prod = self._table(tail, k[:, 2 * m + i])(k[:, 2 * m + i]) @ prod
+            if tails:
+                k_in = k[:, 2 * m : 2 * m + 2]
+                kbar = k_in.mean(axis=1)
+                kdot = (k_in[:, 1] - k_in[:, 0]) / (0.5 * tail_total)  # [N/m per s]
+                prod = self._tail_table(kbar).product(kbar, kdot) @ prod
             out[regular] = prod
         self.cut_maps = (np.empty(0, dtype=int), np.empty(0), np.empty((0, size, size)))
         if split.any():
@@ -611,7 +626,7 @@ class _Stepper:
     def _table(self, tau: float, *kappas: np.ndarray) -> _ExpTable:
         """The exponentials of length ``tau`` for the stiffness values ``kappas``.
 
-        One table per length spans every value a CF4 exponential or a tail can take for
+        One table per length spans every value a CF4 exponential can take for
         the curve's stiffness range, so it serves every chunk and every pass.
         """
         lo = min(float(np.min(k)) for k in kappas)
@@ -628,35 +643,50 @@ class _Stepper:
             return table
         return _ExpTable(self.a0, self.a1, tau, lo, hi)  # outside the range: never seen
 
+    def _tail_table(self, kbar: np.ndarray) -> _TailTable:
+        """The tail's map over the curve's stiffness range (one table per stepper,
+        so it serves every chunk and every pass)."""
+        table = self.tables.get("tails")
+        lo, hi = float(np.min(kbar)), float(np.max(kbar))
+        if table is None:
+            table = self.tables["tails"] = _TailTable(self.a0, self.a1, sum(self.tails),
+                                                      *self.k_range)
+        if lo >= table.lo - 1e-9 * abs(table.lo) and hi <= table.hi + 1e-9 * abs(table.hi):
+            return table
+        return _TailTable(self.a0, self.a1, sum(self.tails), lo, hi)  # outside: never seen
+
     def _split_maps(
         self, t0: np.ndarray, cuts: list[np.ndarray], jumps: list[np.ndarray],
         schedule: object, owner: np.ndarray,
     ) -> np.ndarray:
         """Intervals cut at stiffness jumps (``jumps`` True) and kinks: CF4 on each
-        piece, then the tails.
+        piece, then the tail.
 
         All pieces of all intervals are exponentiated in one batch and composed in time
         order, rank by rank (the i-th factor of every interval at once).
         """
         tail_total = sum(self.tails)
-        own, start, length, kind = [], [], [], []  # kind -1: CF4 substep, i: tail i
+        own, start, length, kind = [], [], [], []  # kind -1: CF4 substep, or _TAILS
         at_cut = []  # the piece ends on a cut: the state there is kept
         for j, (a0, c, jump) in enumerate(zip(t0, cuts, jumps, strict=True)):
+            # kinks within two tails of the sample are not cut at: the tail's map
+            # steps across them, as in the open-loop grid (_make_grid)
+            keep = c.size
+            while keep and not jump[keep - 1] and c[keep - 1] > a0 + self.dt - 2.0 * tail_total:
+                keep -= 1
+            c, jump = c[:keep], jump[:keep]
             edges = np.concatenate([[a0], c, [a0 + self.dt]])
             with_tail = tail_total > 0.0 and edges[-1] - edges[-2] > 2.0 * tail_total
-            # a jump within two tails of the sample: the stiff modes are still
-            # relaxing from it at the sample instant, and a CF4 step over the short
-            # last piece would place them on the equilibrium of its averaged matrix
-            # (2e-5 of theta_m_ddot's maximum 350 ns after a tooth entry). Over so short
-            # a piece the stiffness barely moves: frozen exponentials, ending with the
-            # shorter tails, follow that relaxation as it is. After a kink the stiff
-            # modes already sit on their moving equilibrium, and CF4 keeps them there.
-            short_end = tail_total > 0.0 and not with_tail and c.size > 0 and bool(jump[-1])
+            # a jump within two tails of the sample (kinks there are not cut at): the
+            # stiff modes are still relaxing from it at the sample instant, and a CF4
+            # step over the short last piece would place them on the equilibrium of its
+            # averaged matrix (2e-5 of theta_m_ddot's maximum 350 ns after a tooth
+            # entry). The whole piece is one map of the tails' kind instead: exact for
+            # the relaxation, to first order in the stiffness slope.
+            short_end = tail_total > 0.0 and not with_tail and c.size > 0
             frozen = []
             if short_end:
-                piece = edges[-1] - edges[-2]
-                rest = piece - sum(self.tails[1:])
-                frozen = [rest, *self.tails[1:]] if rest > 0.0 else [piece]
+                frozen = [edges[-1] - edges[-2]]
                 edges = edges[:-1]
             if with_tail:
                 edges[-1] -= tail_total
@@ -683,48 +713,59 @@ class _Stepper:
                 own.append(j)
                 start.append(t)
                 length.append(piece)
-                kind.append(0)
+                kind.append(_TAILS)
                 at_cut.append(False)
                 t += piece
-            if with_tail:
-                t = edges[-1]
-                for i, tail in enumerate(self.tails):
-                    own.append(j)
-                    start.append(t)
-                    length.append(tail)
-                    kind.append(i)
-                    at_cut.append(False)
-                    t += tail
+            if with_tail:  # the tail as one piece: its map comes from _TailTable
+                own.append(j)
+                start.append(edges[-1])
+                length.append(tail_total)
+                kind.append(_TAILS)
+                at_cut.append(False)
         own, kind = np.asarray(own), np.asarray(kind)
         start, length = np.asarray(start), np.asarray(length)
-        cf4 = kind < 0
+        cf4 = kind == -1
+        block = kind == _TAILS
         nodes = np.where(cf4[:, None], np.array([_C1, _C2])[None, :], 0.5)
-        k = schedule.k(start[:, None] + nodes * length[:, None], owner[own][:, None])
-        ka, kb = _kappas(k[:, 0], k[:, 1])
-        # a tail is one frozen exponential: as the second "half" with the whole length
-        tau = np.where(cf4, 0.5 * length, length)
-        ka = np.where(cf4, ka, k[:, 0])
-        kb = np.where(cf4, kb, k[:, 0])
-        # exponentials of a tabulated length (whole substeps, the tails) from the tables,
-        # the others (rests, frozen pieces) directly
+        # the tail (and a short last piece after a jump): the stiffness at a quarter and
+        # three quarters gives its centre value and slope
+        inset = 0.25 * length
+        times = start[:, None] + nodes * length[:, None]
+        times[block] = np.column_stack([start[block] + inset[block],
+                                        start[block] + length[block] - inset[block]])
+        k = schedule.k(times, owner[own][:, None])
+        ka, kb = _kappas(k[:, 0], k[:, 1])  # of the CF4 pieces (unused for the tails)
+        tau = 0.5 * length
+        # CF4 exponentials of the tabulated length (whole substeps) from the table, the
+        # others (rests) directly
         e = np.empty((own.size, *self.a0.shape))
-        lengths = [(0.5 * self.h, cf4)] + [(tail, ~cf4) for tail in self.tails]
-        done = np.zeros(own.size, dtype=bool)
-        for tau_t, which in lengths:
-            sel = which & ~done & (np.abs(tau - tau_t) <= 1e-12 * tau_t)
-            if sel.any():
-                table = self._table(tau_t, kb[sel], ka[sel])
-                e[sel] = table(kb[sel])
-                both = sel & cf4
-                e[both] = e[both] @ table(ka[both])
-                done |= sel
+        done = block.copy()
+        if block.any():
+            k_in = k[block]
+            kbar = k_in.mean(axis=1)
+            kdot = (k_in[:, 1] - k_in[:, 0]) / (length[block] - 2 * inset[block])
+            tail_total = sum(self.tails)
+            whole = np.abs(length[block] - tail_total) <= 1e-9 * tail_total  # tabulated
+            e_block = np.empty((kbar.size, *self.a0.shape))
+            if whole.any():
+                e_block[whole] = self._tail_table(kbar[whole]).product(kbar[whole],
+                                                                       kdot[whole])
+            if (~whole).any():
+                d0, d1 = _dyson_terms(self.a0, self.a1, length[block][~whole], kbar[~whole])
+                e_block[~whole] = d0 + kdot[~whole, None, None] * d1
+            e[block] = e_block
+        tau_t = 0.5 * self.h
+        sel = cf4 & (np.abs(tau - tau_t) <= 1e-12 * tau_t)
+        if sel.any():
+            table = self._table(tau_t, kb[sel], ka[sel])
+            e[sel] = table(kb[sel]) @ table(ka[sel])
+            done |= sel
         rest = ~done
         if rest.any():
-            e[rest] = _expm(tau[rest][:, None, None] * (self.a0[None] + kb[rest][:, None, None]
-                                                        * self.a1[None]))
-            both = rest & cf4
-            e[both] = e[both] @ _expm(tau[both][:, None, None]
-                                      * (self.a0[None] + ka[both][:, None, None] * self.a1[None]))
+            e[rest] = (_expm(tau[rest][:, None, None]
+                             * (self.a0[None] + kb[rest][:, None, None] * self.a1[None]))
+                       @ _expm(tau[rest][:, None, None]
+                               * (self.a0[None] + ka[rest][:, None, None] * self.a1[None])))
         # compose in time order: factor r of every interval at once
         first = np.r_[True, own[1:] != own[:-1]]
         rank = np.arange(own.size) - np.flatnonzero(first)[np.cumsum(first) - 1]

@@ -230,11 +230,11 @@ def _run_checked(
     jumps = _period_breaks(meshes, n_rev_period, jumps=True)
     substep = _max_substep(meshes)  # [s] shorter for curves rough at their samples
     # The stiff rates barely depend on k, so the mean stiffness of the first curve serves
-    # to place the stiff tails of every curve.
+    # to place the stiff tail of every curve.
     k_ref = float(np.mean(meshes[0].stiffness))
 
     def grid(starts: np.ndarray, step: float) -> _Grid:
-        """Intervals [starts, starts + step] [periods] with their substeps and tails."""
+        """Intervals [starts, starts + step] [periods] with their substeps and tail."""
         return _interval_grid(model, cycle, breaks, k_ref, starts, step, jumps, substep)
 
     def maps(g: _Grid) -> _Blocks:
@@ -429,7 +429,7 @@ def simulate(
     displacement, velocity and acceleration outputs of ``theta1 .. theta_b`` are the
     vibration about the rigid rotation at constant speed (``y1``, ``y2`` and ``delta``
     have no rigid part). The method is exact to the accuracy of a fourth-order
-    commutator-free Magnus scheme on substeps of at most 10 us; see the module docstring
+    commutator-free Magnus scheme on substeps of at most 5 us; see the module docstring
     and ``docs/simulation.md``.
 
     Parameters
@@ -677,7 +677,7 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
     gear-tooth fault (``mesh.revolutions = n_gear / gcd(n_pinion, n_gear)``);
     ``z(t + T) = Phi z(t)`` for ``t`` a whole number of periods. It is the matrix
     whose spectral radius decides whether :func:`simulate` has a periodic steady state,
-    computed by the same maps (CF4-Magnus steps of at most 10 us, cut at the stiffness
+    computed by the same maps (CF4-Magnus steps of at most 5 us, cut at the stiffness
     jumps, see the module docstring). Its eigenvalues are the Floquet multipliers
     (see :func:`gearctrl.floquet`).
 
@@ -697,7 +697,7 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
     fs : float, optional
         [Hz] Build the period from the intervals between the sample instants of
         ``fs`` (the maps :func:`simulate` composes for its steady state at this rate).
-        Default: equal intervals of one CF4 step of at most 10 us. The result agrees
+        Default: equal intervals of a few CF4 steps of at most 5 us. The result agrees
         to the accuracy of the scheme either way.
 
     Returns
