@@ -52,12 +52,14 @@ def _reference(sys, t, u, x0, jac):
 
 @pytest.mark.parametrize("revolutions", [1, 6])
 def test_open_loop_equals_simulate(box, cracked, revolutions):
-    """Two exact discretisations of one system agree: measured 1.2e-9 (y1_ddot) to 4.4e-9
-    (theta_m_ddot) of each maximum over one revolution, 2.1e-9 to 8.5e-9 over six, where
-    both reuse the maps of one revolution of intervals a third of a sample long (50 kHz
-    at 30 Hz: 3 revolutions every 5000 samples). The floor is the slow coupling-twist
-    pole (-0.088 1/s): it amplifies the round-off of the two methods' maps about
-    300-fold in the periodic state one of them starts from."""
+    """Two exact discretisations of one system agree: measured 1.8e-11 (y1) to 1.7e-9
+    (theta_m_ddot) of each maximum over one revolution, 2.5e-11 to 2.2e-9 (y2_dot)
+    over six, where both reuse the maps of one revolution of intervals a third of a
+    sample long (50 kHz at 30 Hz: 3 revolutions every 5000 samples). Both step the
+    deviation from the static deflection; before they did, the slow twist mode
+    (-0.088 1/s) integrated the rounding of the static twist in their forcing, and they
+    agreed to 1.2e-9 to 8.5e-9. What is left comes from the intervals cut at tooth
+    entries and exits, whose exponentials each computes apart."""
     steady = gc.simulate(box, cracked, revolutions=revolutions, fs=FS)
     w1 = 2 * np.pi * box.input_speed
     x0 = steady.states[:, 0].copy()
@@ -68,7 +70,7 @@ def test_open_loop_equals_simulate(box, cracked, revolutions):
     for name in ("y1", "y2_dot", "delta", "y1_ddot", "theta1_ddot", "theta_m_ddot"):
         a = steady.outputs[steady.output_labels.index(name)]
         b = res.outputs[res.output_labels.index(name)]
-        assert np.max(np.abs(a - b)) <= 2e-8 * np.max(np.abs(a)), name
+        assert np.max(np.abs(a - b)) <= 5e-9 * np.max(np.abs(a)), name
 
 
 def test_pi_loop_matches_stiff_solver(box, cracked):

@@ -441,3 +441,14 @@ def test_transients_superpose(a, b):
     lhs = run(xa + xb)
     rhs = run(xa) + run(xb) - run(np.zeros(6))
     np.testing.assert_allclose(lhs, rhs, rtol=1e-7, atol=1e-9 * max(np.abs(lhs).max(), 1e-12))
+
+
+def test_static_deflection_does_not_move_at_constant_stiffness(box):
+    """At constant stiffness the periodic state is the static deflection itself. The
+    fixed point of the revolution map amplifies the error of its forcing about 340-fold
+    along the couplings' slow twist mode (multiplier 0.997 per revolution); stepping the
+    deviation from the static state keeps that error off it (it moved by 1.1e-9 of y1
+    over a revolution when the maps carried the whole static twist)."""
+    res = simulate(box, constant_mesh(3.5e8), revolutions=1, outputs=["y1", "delta"])
+    for row in res.outputs:
+        assert np.ptp(row) <= 1e-12 * np.max(np.abs(row))

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg
@@ -142,6 +142,30 @@ def _reduced_model(gearbox: Gearbox) -> _Reduced:
         v=v,
         state_map=state_map,
     )
+
+
+def _about_static(model: _Reduced, k_ref: float) -> tuple[_Reduced, np.ndarray]:
+    """The same model in deviations ``zeta = z - z_s`` from its static deflection.
+
+    ``z_s`` (10,) is the static equilibrium at the stiffness ``k_ref`` [N/m]: the
+    torques twist the couplings and deflect the mesh by far more than the vibration
+    moves them. With ``z = z_s + zeta`` the forcing column becomes
+    ``r_s + (k - k_ref) a1 z_s`` (``r_s`` the static solve's residual): affine in ``k``
+    like the rest, exact for any ``z_s``, and small. That matters to the periodic state:
+    ``(I - Phi) z0 = gamma`` amplifies the error of ``gamma`` by about 340 along the
+    couplings' slow twist mode (multiplier 0.997 per revolution), and with the whole
+    static twist in ``gamma`` that left 1e-9 of y1's maximum as a spurious drift over a
+    revolution at constant stiffness (the static deflection should not move at all).
+    """
+    n = _N_AUG - 1
+    a = model.a0[:n, :n] + k_ref * model.a1[:n, :n]
+    force = model.a0[:n, n]
+    z_s = np.linalg.solve(a, -force)
+    residual = a @ z_s + force
+    a0, a1 = model.a0.copy(), model.a1.copy()
+    a1[:n, n] = model.a1[:n, :n] @ z_s
+    a0[:n, n] = residual - k_ref * a1[:n, n]
+    return replace(model, a0=a0, a1=a1), z_s
 
 
 # =====================================================================================

@@ -129,6 +129,7 @@ class _Affine:
     theta1: np.ndarray
     theta1_dot: np.ndarray
     ltv: GearboxLTV
+    vib: tuple[np.ndarray, np.ndarray]  # rows of z: the gearbox's p and p'
 
 
 def _gearbox_block(ltv: GearboxLTV) -> _Affine:
@@ -173,7 +174,8 @@ def _gearbox_block(ltv: GearboxLTV) -> _Affine:
     to_state = np.zeros((12, 12))
     to_state[:6, :6] = shape
     to_state[6:, 6:] = shape
-    return _Affine(a0, a1, b, c0, c1, d, to_state, to_state[2], to_state[8], ltv)
+    vib = (np.arange(1, n), np.arange(n + 1, 2 * n))
+    return _Affine(a0, a1, b, c0, c1, d, to_state, to_state[2], to_state[8], ltv, vib)
 
 
 def _linear_block(sys: ct.StateSpace) -> tuple[np.ndarray, ...]:
@@ -262,7 +264,9 @@ def _interconnection(sys: ct.InterconnectedSystem) -> _Affine | tuple[np.ndarray
     theta1 = np.zeros(sum(ns))
     theta1_dot = np.zeros(sum(ns))
     theta1[sl], theta1_dot[sl] = g.theta1, g.theta1_dot
-    return _Affine(to_state=to_state, theta1=theta1, theta1_dot=theta1_dot, ltv=g.ltv, **new)
+    vib = (g.vib[0] + offset, g.vib[1] + offset)
+    return _Affine(to_state=to_state, theta1=theta1, theta1_dot=theta1_dot, ltv=g.ltv,
+                   vib=vib, **new)
 
 
 # =====================================================================================
@@ -525,6 +529,26 @@ def _substeps(a: np.ndarray, dt: float, max_substep: float) -> tuple[int, float,
     return m, (dt - sum(tails)) / m, tails
 
 
+def _static_shift(aff: _Affine, active: np.ndarray) -> np.ndarray:
+    """``S`` (n_z, n_active): the gearbox's static deflection ``p = S w`` under the loop's
+    inputs, at the mesh's mean stiffness (zero velocities, the other states at rest).
+
+    The maps then step the deviation from it. Any ``S`` is exact; this one keeps the
+    large static twist of the couplings out of the maps' forcing, whose rounding the
+    couplings' slow twist mode (-0.088 1/s) would integrate: from the exact static state
+    at constant stiffness the loop drifted 1.4e-10 of y1 per revolution (now 1e-14).
+    Torques that controllers hold in their own states are not covered; a loop whose
+    static stiffness block is singular keeps ``S = 0``.
+    """
+    p, pdd = aff.vib
+    k_mean = aff.ltv.mesh.mean
+    shift = np.zeros((aff.a0.shape[0], active.size))
+    stiff = (aff.a0 + k_mean * aff.a1)[np.ix_(pdd, p)]  # p'' per p: -(K + k g g^T), reduced
+    if np.linalg.cond(stiff) < 1e12:
+        shift[p] = -np.linalg.solve(stiff, aff.b[np.ix_(pdd, active)])
+    return shift
+
+
 @dataclass
 class _Stepper:
     """Everything that stays fixed for one loop and one sample spacing."""
@@ -541,6 +565,9 @@ class _Stepper:
     k_range: tuple[float, float]
     max_substep: float
     k_ref: float  # [N/m] the stiffness that sets the stiff rates of the tail
+    # z = zeta + shift @ w: the maps step zeta, the deviation from the gearbox's static
+    # deflection under the inputs (see build)
+    shift: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     tables: dict = field(default_factory=dict)  # exponential tables by length
     # cut pieces in whole substeps of the table's length plus a rest (the pinion law,
     # whose every pass cuts hundreds of intervals), or in equal substeps (the nominal
@@ -565,9 +592,16 @@ class _Stepper:
         a0[n_z + np.searchsorted(active, ramp), n_z + n_a + np.arange(n_r)] = 1.0
         a1 = np.zeros((size, size))
         a1[:n_z, :n_z] = aff.a1
+        shift = _static_shift(aff, active)
+        # zeta = z - shift w: zeta' = A(k) zeta + (A(k) shift + B) w - shift w', where
+        # A(k) shift + B = (A(k_mean) shift + B) + (k - k_mean) A1 shift is small (the
+        # static balance) and affine in k like the rest
+        a0[:n_z, n_z : n_z + n_a] += aff.a0 @ shift
+        a1[:n_z, n_z : n_z + n_a] = aff.a1 @ shift
+        a0[:n_z, n_z + n_a :] = -shift[:, np.searchsorted(active, ramp)]
         m, h, tails = _substeps(aff.a0 + k_ref * aff.a1, dt, max_substep)
         return cls(a0, a1, n_z, active, ramp, dt, m, h, tails, k_range, max_substep, k_ref,
-                   whole_steps=whole_steps)
+                   shift=shift, whole_steps=whole_steps)
 
     def divided(self, parts: int) -> _Stepper:
         """The same loop stepped over intervals ``parts`` times shorter."""
@@ -844,8 +878,9 @@ def _propagate(
     n_z, n_a = stepper.n_z, stepper.active.size
     slope = np.diff(w[stepper.ramp], axis=1) / stepper.dt
     w = w[stepper.active]
+    # the maps step zeta = z - shift w (the deviation from the static deflection)
     z = np.empty((t.size, n_z))
-    z[0] = z0
+    z[0] = z0 - stepper.shift @ w[:, 0]
     periodic = None
     if period is not None:
         period, periods = period
@@ -866,7 +901,7 @@ def _propagate(
             part = idx[start : start + _CHUNK]
             gamma[part] = forcing(periodic, part % period, part)
         phi = np.ascontiguousarray(periodic[:, :n_z, :n_z])
-        z[:] = _recursion(phi, idx % period, gamma, z0)
+        z[:] = _recursion(phi, idx % period, gamma, z[0].copy())
     else:
         for start in range(0, n_int, _CHUNK):
             stop = min(n_int, start + _CHUNK)
@@ -881,7 +916,12 @@ def _propagate(
                 aug = np.concatenate([z[j], w[:, j].T, slope[:, j].T], axis=1)
                 owners.append(j)
                 times.append(cut_time)
-                states.append(np.einsum("cab,cb->ca", cut_map[:, :n_z], aug))
+                # back to z at the cut: the inputs there by the linear interpolation
+                frac = (cut_time - t[j]) / stepper.dt
+                w_cut = w[:, j] + frac * (w[:, j + 1] - w[:, j])
+                states.append(np.einsum("cab,cb->ca", cut_map[:, :n_z], aug)
+                              + (stepper.shift @ w_cut).T)
+    z += (stepper.shift @ w).T
     if owners:
         cuts = _CutStates(np.concatenate(owners), np.concatenate(times),
                           np.concatenate(states))

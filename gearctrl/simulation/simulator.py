@@ -29,6 +29,7 @@ from ._engine import (
     _MAX_SUBSTEP,
     _N_AUG,
     _TWO_PI,
+    _about_static,
     _Blocks,
     _check_gearbox_mesh,
     _Grid,
@@ -210,6 +211,10 @@ def _run_checked(
     _check_balanced(gearbox)
     model = _reduced_model(gearbox)
     _check_rate(model, gearbox, meshes, fs)
+    # the maps step the deviation from the static deflection at the first curve's mean
+    # stiffness (_about_static): the periodic state then carries only the vibration's
+    # round-off, not the static twist's
+    dev_model, z_static = _about_static(model, meshes[0].mean)
     speed = gearbox.input_speed
     # The grid runs over the period of the curves: one pinion revolution, or the hunting
     # period of a gear-tooth fault (R revolutions). Times are measured in that period
@@ -223,7 +228,7 @@ def _run_checked(
         if initial_state is not None
         # At rest about the mean rotation, with the augmented forcing state at 1.
         else np.r_[np.zeros(_N_AUG - 1), 1.0]
-    )
+    ) - np.r_[z_static, 0.0]
     # no step crosses a jump or a sharp kink of any curve (see MeshStiffness.step_angles)
     breaks = _period_breaks(meshes, n_rev_period)  # [periods]
     # the breaks where some curve jumps (the others are kinks and steep ramps)
@@ -238,16 +243,16 @@ def _run_checked(
         return _interval_grid(model, cycle, breaks, k_ref, starts, step, jumps, substep)
 
     def maps(g: _Grid) -> _Blocks:
-        return _Blocks(_grid_maps(model, meshes, g, cycle, n_rev_period))
+        return _Blocks(_grid_maps(dev_model, meshes, g, cycle, n_rev_period))
 
     rows = np.array([OUTPUT_NAMES.index(name) for name in names])
     out_z, out_kv, out_c = model.out_z[rows], model.out_kv[rows], model.out_const[rows]
 
     def evaluate(z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-        """Outputs (C, n_out, m) and states (C, 12, m) from z (C, m, 11) at u (m,)
-        [periods]."""
+        """Outputs (C, n_out, m) and states (C, 12, m) from the deviations z (C, m, 11)
+        at u (m,) [periods]."""
         k = _stiffness_at(meshes, u, n_rev_period)  # (C, m)
-        zz = z[..., :-1]
+        zz = z[..., :-1] + z_static
         # The acceleration outputs hold the mesh force term k (v . z), which needs the
         # stiffness at the very sample instant (it jumps at tooth entries).
         y = zz @ out_z.T + (k * (zz @ model.v))[..., None] * out_kv + out_c
