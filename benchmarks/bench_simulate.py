@@ -77,7 +77,8 @@ def lsoda(box, mesh, x0, t_eval, rtol, atol):
     )
     assert sol.success, sol.message
     k = np.asarray(sys.stiffness(t_eval))
-    return sys._c0 @ sol.y + k * (sys._c1 @ sol.y) + (sys._d @ u)[:, None]
+    m = sys.affine_matrices()
+    return m.c0 @ sol.y + k * (m.c1 @ sol.y) + (m.d @ u)[:, None]
 
 
 def tight_reference(box, mesh, x0, t_eval):
@@ -108,7 +109,8 @@ def tight_reference(box, mesh, x0, t_eval):
         x = sol.y[:, -1]
     states[:, -1] = x
     k = np.asarray(sys.stiffness(t_eval))
-    return sys._c0 @ states + k * (sys._c1 @ states) + (sys._d @ u)[:, None]
+    m = sys.affine_matrices()
+    return m.c0 @ states + k * (m.c1 @ states) + (m.d @ u)[:, None]
 
 
 def errors(res, ref, n=None):

@@ -530,22 +530,28 @@ def _substeps(a: np.ndarray, dt: float, max_substep: float) -> tuple[int, float,
 
 
 def _static_shift(aff: _Affine, active: np.ndarray) -> np.ndarray:
-    """``S`` (n_z, n_active): the gearbox's static deflection ``p = S w`` under the loop's
-    inputs, at the mesh's mean stiffness (zero velocities, the other states at rest).
+    """``S`` (n_z, n_active): the gearbox's static deflection ``p = S w`` under the loop
+    inputs that act on the gearbox alone, at the mesh's mean stiffness.
 
     The maps then step the deviation from it. Any ``S`` is exact; this one keeps the
     large static twist of the couplings out of the maps' forcing, whose rounding the
     couplings' slow twist mode (-0.088 1/s) would integrate: from the exact static state
-    at constant stiffness the loop drifted 1.4e-10 of y1 per revolution (now 1e-14).
-    Torques that controllers hold in their own states are not covered; a loop whose
-    static stiffness block is singular keeps ``S = 0``.
+    at constant stiffness the open-loop gearbox drifted 1.4e-10 of y1 per revolution
+    (now 1e-14). Only inputs that drive no other state are shifted (the gearbox's own
+    torques, a load torque from outside): an input that also drives a controller (a
+    speed reference) is cancelled by the feedback, and its "static deflection" would be
+    an artefact, large and stiffness-dependent, that the exponential tables could not
+    follow. A loop whose static stiffness block is singular keeps ``S = 0``.
     """
     p, pdd = aff.vib
-    k_mean = aff.ltv.mesh.mean
+    own = np.zeros(aff.a0.shape[0], dtype=bool)
+    own[np.arange(12) + p[0] - 1] = True  # the gearbox's states [rho, p, rho', p']
+    direct = ~np.any(aff.b[~own][:, active] != 0.0, axis=0)
     shift = np.zeros((aff.a0.shape[0], active.size))
-    stiff = (aff.a0 + k_mean * aff.a1)[np.ix_(pdd, p)]  # p'' per p: -(K + k g g^T), reduced
-    if np.linalg.cond(stiff) < 1e12:
-        shift[p] = -np.linalg.solve(stiff, aff.b[np.ix_(pdd, active)])
+    stiff = (aff.a0 + aff.ltv.mesh.mean * aff.a1)[np.ix_(pdd, p)]  # p'' per p, reduced
+    if direct.any() and np.linalg.cond(stiff) < 1e12:
+        shift[np.ix_(p, np.flatnonzero(direct))] = -np.linalg.solve(
+            stiff, aff.b[np.ix_(pdd, active[direct])])
     return shift
 
 
