@@ -225,3 +225,27 @@ def test_smooth_user_curve_is_stepped_where_it_changes_fast(box, n_points):
     ref_p = _reference(ltv_p, t, u, x0, ltv_p.state_matrix)
     pinion = gc.input_output_response(ltv_p, t, u, x0)
     assert np.max(np.abs(pinion.outputs[i] - ref_p[i])) <= 1e-6 * scale
+
+
+def test_static_state_stays_put_at_constant_stiffness(box):
+    """The loop steps the deviation from the gearbox's static deflection under the
+    inputs that act on it alone: started there at constant stiffness it stays (it
+    drifted 1.4e-10 of y1 in a revolution when the maps carried the whole static
+    twist). A speed reference that reaches the gearbox through a controller is not
+    shifted: the feedback cancels it, and its shift would be an artefact."""
+    theta = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    const = gc.MeshStiffness.from_samples(theta, np.full(64, 3.5e8),
+                                          n_pinion=box.pair.n_pinion)
+    steady, x0 = _operating_state(box, const)
+    u = [box.motor_torque, box.resolved_load_torque, 0.0, 0.0]
+    res = gc.input_output_response(box.ltv(const), steady.time, u, x0)
+    for name in ("y1", "delta"):
+        y = res.outputs[res.output_labels.index(name)]
+        assert np.ptp(y) <= 1e-12 * np.max(np.abs(y)), name
+    from gearctrl.simulation.closed_loop import _affine_of, _static_shift
+    pi, error, _, _ = _pi_parts(box)
+    loop = ct.interconnect([box.ltv(const), pi, error], inputs=["w_ref", "M2"],
+                           outputs=["y1"], check_unused=False)
+    shift = _static_shift(_affine_of(loop), np.array([0, 1]))
+    assert np.all(shift[:, 0] == 0.0)  # w_ref drives the controller too
+    assert np.any(shift[:, 1] != 0.0)  # the load torque acts on the gearbox alone
