@@ -32,9 +32,15 @@ def cracked(box):
     return gc.mesh_stiffness(box.pair, crack=gc.Crack.from_fraction(box.pair, 1.0))
 
 
-def _reference(box, mesh, x0, t, *, rtol=1e-10):
-    """Accelerations (6, n) from Radau in ``[rho, p]`` coordinates, at the operating
-    inputs, restarted at every jump and kink of the curve (``mesh.step_angles()``)."""
+def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False):
+    """Accelerations (6, n) from Radau in ``[rho, p]`` coordinates.
+
+    The inputs are the operating torques, or the motor torque ``torque`` (n,) at the
+    samples, linear in between as python-control takes inputs. The stiffness is
+    ``mesh(2 pi f t)``, or with ``pinion`` ``mesh(theta1)`` of the pinion angle state.
+    The integration restarts at every sample where the torque bends, and at every
+    jump and kink of the curve (``mesh.step_angles()``): at fixed instants, or with
+    ``pinion`` where the angle crosses them (a terminal event)."""
     mass = box.mass_matrix()
     parts = box.mesh_affine_parts()
     r = box.rigid_body_mode
@@ -48,46 +54,65 @@ def _reference(box, mesh, x0, t, *, rtol=1e-10):
     k0, c0, gg = (shape.T @ m @ shape for m in (parts.k0, parts.c0, np.outer(parts.g, parts.g)))
     for m in (k0, c0, gg):
         m[:, 0] = m[0, :] = 0.0
-    m_w = shape.T @ mass @ shape
-    u = np.array([box.motor_torque, box.resolved_load_torque, 0.0, 0.0])
-    f_w = shape.T @ box.input_matrix() @ u
-    m_inv = np.linalg.inv(m_w)
+    m_inv = np.linalg.inv(shape.T @ mass @ shape)
+    b_w = shape.T @ box.input_matrix()
+    m1 = np.full(t.size, box.motor_torque) if torque is None else np.asarray(torque)
     f = box.input_speed
     mu = box.mesh_damping_factor
+    theta1 = shape[gc.STATE_NAMES.index("theta1")]  # theta1 = theta1 . [rho, p]
+    steps = mesh.step_angles()
 
-    def accel(tt, w, v):
-        k = mesh(2 * np.pi * f * tt)
-        return m_inv @ (f_w - (c0 + mu * k * gg) @ v - (k0 + k * gg) @ w)
+    def force(tt):
+        m = np.interp(tt, t, m1)
+        return b_w @ np.array([m, box.resolved_load_torque, 0.0, 0.0])
 
-    def rhs(tt, z):
-        return np.concatenate([z[6:], accel(tt, z[:6], z[6:])])
+    def stiffness(tt, w, side):
+        if not pinion:
+            return mesh(2 * np.pi * f * tt)
+        # within a segment the angle stays between two breaks: keep to that branch
+        lo, hi = side
+        return mesh(min(max(theta1 @ w, lo + 1e-12), hi - 1e-12))
 
-    def jac(tt, z):
-        k = mesh(2 * np.pi * f * tt)
-        out = np.zeros((12, 12))
-        out[:6, 6:] = np.eye(6)
-        out[6:, :6] = -m_inv @ (k0 + k * gg)
-        out[6:, 6:] = -m_inv @ (c0 + mu * k * gg)
-        return out
+    def accel(tt, w, v, side):
+        k = stiffness(tt, w, side)
+        return m_inv @ (force(tt) - (c0 + mu * k * gg) @ v - (k0 + k * gg) @ w)
 
     proj = np.linalg.solve(shape, np.eye(6))
     z = np.concatenate([proj @ x0[:6], proj @ x0[6:]])
     z[6] += 2 * np.pi * f  # the rotation at the input speed
     scale = np.maximum(np.abs(z), 1e-12)
-    revs = np.arange(int(np.ceil(t[-1] * f)) + 1)
-    cuts = (mesh.step_angles()[None, :] / (2 * np.pi) + revs[:, None]).ravel() / f
-    edges = np.concatenate([[t[0]], np.sort(cuts[(cuts > t[0]) & (cuts < t[-1])]), [t[-1]]])
-    acc = np.empty((6, t.size))
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        sol = scipy.integrate.solve_ivp(rhs, (a, b), z, method="Radau", jac=jac, rtol=rtol,
-                                        atol=1e-3 * rtol * scale, dense_output=True)
+    revs = np.arange(int(np.floor(t[0] * f)) - 1, int(np.ceil(t[-1] * f * 1.5)) + 2)
+    every = np.sort((steps[None, :] / (2 * np.pi) + revs[:, None]).ravel())  # [rev]
+    edges = list(t) if torque is not None else [t[0], t[-1]]
+    if not pinion:
+        cuts = every / f
+        edges = np.union1d(edges, cuts[(cuts > t[0]) & (cuts < t[-1])])
+    acc = np.full((6, t.size), np.nan)
+    now, e = t[0], 1
+    while now < t[-1]:
+        end = edges[e]
+        turns = (theta1 @ z[:6]) / (2 * np.pi)
+        j = np.searchsorted(every, turns + 1e-12)
+        side = (2 * np.pi * every[j - 1], 2 * np.pi * every[j])
+        def rhs(tt, zz, side=side):
+            return np.concatenate([zz[6:], accel(tt, zz[:6], zz[6:], side)])
+
+        def crossing(tt, zz, side=side):
+            return theta1 @ zz[:6] - side[1]
+
+        crossing.terminal, crossing.direction = True, 1.0
+        sol = scipy.integrate.solve_ivp(
+            rhs, (now, end), z, method="Radau", rtol=rtol, atol=1e-3 * rtol * scale,
+            dense_output=True, events=crossing if pinion else None)
         assert sol.success, sol.message
-        sel = (t >= a) & (t <= b)
-        for i in np.flatnonzero(sel):
+        stop = sol.t[-1]
+        for i in np.flatnonzero((t >= now) & (t <= stop)):
             zz = sol.sol(t[i])
             # at a sample on a jump the stiffness is the one after it, as simulate takes
-            acc[:, i] = shape @ accel(t[i], zz[:6], zz[6:])
-        z = sol.y[:, -1]
+            acc[:, i] = shape @ accel(t[i], zz[:6], zz[6:], side)
+        z, now = sol.y[:, -1], stop
+        if stop >= end:
+            e += 1
     return acc
 
 
@@ -174,3 +199,25 @@ def test_sample_just_after_a_tooth_entry(box, cracked):
         scale = np.max(np.abs(steady.outputs[i]))
         assert np.max(np.abs(steady.outputs[i][j0 : j0 + 20] - ref[j])) <= 1e-6 * scale
         assert np.max(np.abs(loop.outputs[i] - ref[j])) <= 1e-6 * scale
+
+
+def test_every_acceleration_of_a_pinion_run_up(box, cracked):
+    """The pinion law on a hard run-up (20 % more speed within 3 ms), against the same
+    reference meshing at its own pinion angle (restarted where the angle crosses a
+    tooth entry or exit). Measured 3.2e-8 (theta_b_ddot) to 4.0e-7 (y1_ddot), and
+    1.8e-7 for theta1_ddot, which the full-state reference cannot resolve below 1e-5;
+    the former tails left 2.0e-6 to 2.5e-5 of the shaft accelerations."""
+    steady = gc.simulate(box, cracked, revolutions=1, fs=FS)
+    x0 = steady.states[:, 0].copy()
+    t = np.arange(151) / FS
+    w1 = 2 * np.pi * box.input_speed
+    r = box.rigid_body_mode
+    extra = (r @ box.mass_matrix() @ r) * 0.2 * w1 / t[-1]  # [N m]
+    m1 = box.motor_torque + extra * np.minimum(1.0, 2 * t / t[-1])
+    ref = _reference(box, cracked, x0, t, torque=m1, pinion=True)
+    state = x0.copy()
+    state[6:] += w1 * r
+    u = np.vstack([m1, np.full(t.size, box.resolved_load_torque), 0 * t, 0 * t])
+    res = gc.input_output_response(box.ltv(cracked, mesh_angle="pinion"), t, u, state)
+    for name, err in _errors(res, ref, t.size).items():
+        assert err <= 1e-6, (name, err)
