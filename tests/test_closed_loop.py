@@ -58,8 +58,9 @@ def test_open_loop_equals_simulate(box, cracked, revolutions):
     sample long (50 kHz at 30 Hz: 3 revolutions every 5000 samples). Both step the
     deviation from the static deflection; before they did, the slow twist mode
     (-0.088 1/s) integrated the rounding of the static twist in their forcing, and they
-    agreed to 1.2e-9 to 8.5e-9. What is left comes from the intervals cut at tooth
-    entries and exits, whose exponentials each computes apart."""
+    agreed to 1.2e-9 to 8.5e-9. What is left is the rounding of the double-precision
+    exponentials of the stiff matrices: with 32-digit ones (mpmath, 125 s) in both,
+    the two agree to 1.6e-13 (y1) to 6.6e-12 (y2_dot)."""
     steady = gc.simulate(box, cracked, revolutions=revolutions, fs=FS)
     w1 = 2 * np.pi * box.input_speed
     x0 = steady.states[:, 0].copy()
