@@ -369,11 +369,31 @@ class _TailTable(_ExpTable):
         """``[T0 | T1]`` (n, N, 2N) at stiffness values ``kappa`` (n,)."""
         return np.concatenate(_dyson_terms(self.a0, self.a1, self.tau, kappa), axis=2)
 
-    def product(self, kbar: np.ndarray, kdot: np.ndarray) -> np.ndarray:
-        """The tail's maps (n, N, N) at centre stiffnesses ``kbar`` (n,) and slopes
-        ``kdot`` (n,) [N/m per s]."""
+    def maps(self, length: np.ndarray, k_first: np.ndarray, k_last: np.ndarray) -> np.ndarray:
+        """Maps (n, N, N) of pieces of the tail's kind: ``length`` [s] each, and the
+        stiffness at a quarter (``k_first``) and three quarters (``k_last``) of each,
+        whose mean and slope are the centre value and slope of a linear stiffness.
+
+        Pieces as long as the tail come from the table; others (a short last piece
+        after a jump) from :func:`_dyson_terms` directly.
+        """
+        k_first, k_last = np.asarray(k_first, dtype=float), np.asarray(k_last, dtype=float)
+        length = np.broadcast_to(np.asarray(length, dtype=float), k_first.shape)
+        kbar = 0.5 * (k_first + k_last)
+        kdot = (k_last - k_first) / (0.5 * length)  # [N/m per s]
+        whole = np.abs(length - self.tau) <= 1e-9 * self.tau
+        out = np.empty((kbar.size, *self.a0.shape))
+        if whole.any():
+            out[whole] = self._product(kbar[whole], kdot[whole])
+        if not whole.all():
+            d0, d1 = _dyson_terms(self.a0, self.a1, length[~whole], kbar[~whole])
+            out[~whole] = d0 + kdot[~whole, None, None] * d1
+        return out
+
+    def _product(self, kbar: np.ndarray, kdot: np.ndarray) -> np.ndarray:
+        """``T0 + kdot T1`` (n, N, N) from the table, at centre stiffnesses ``kbar``
+        and slopes ``kdot`` [N/m per s]."""
         size = self.a0.shape[0]
-        kbar, kdot = np.asarray(kbar, dtype=float), np.asarray(kdot, dtype=float)
         if self.nodes is None:  # one stiffness value, or the direct fall-back
             both = self(kbar)
             return both[..., :size] + kdot[..., None, None] * both[..., size:]
@@ -505,7 +525,7 @@ class _Grid:
     """Equal intervals ``[start_i, start_i + step]`` [rev] and how each is stepped.
 
     An unsplit interval takes ``substeps`` CF4 steps over ``step - sum(tails)``, then the
-    frozen tails. An interval holding a breakpoint is cut into pieces there, one CF4 step
+    tail. An interval holding a breakpoint is cut into pieces there, one CF4 step
     each; its last piece ends with the tail when it is long enough (twice as long as
     the tail), and is one map of the tail's kind (``_TAILS``) otherwise.
     """
@@ -603,7 +623,7 @@ def _make_grid(
             # the stiff modes are still relaxing from it at the sample, and a CF4 step
             # over the short last piece would put them on the equilibrium of its
             # averaged matrix (5e-6 of theta_m_ddot's maximum 300 ns after a tooth
-            # entry). The whole piece is one map of the tails' kind instead: exact for
+            # entry). The whole piece is one map of the tail's kind instead: exact for
             # the relaxation, to first order in the stiffness slope.
             short = last & ~with_tail & (tail_total > 0.0)
             b_main = np.where(with_tail, b - tail_total, b)
@@ -817,15 +837,10 @@ def _grid_maps(
     owner = grid.piece_owner
     cf4 = grid.piece_tail == -1
     ps, pl = grid.piece_start, grid.piece_length
-    # stiffness at the Gauss nodes of a CF4 piece, the midpoint of a frozen one, and
-    # at a quarter and three quarters of a piece of the tail's kind (their mean and
-    # slope give its map)
-    inset = 0.25 * pl
-    piece_pts = np.where(
-        cf4[:, None],
-        ps[:, None] + np.array([_C1, _C2])[None, :] * pl[:, None],
-        np.column_stack([ps + inset, ps + pl - inset]),
-    )
+    # stiffness at the Gauss nodes of a CF4 piece, and at a quarter and three quarters
+    # of a piece of the tail's kind (their mean and slope give its map)
+    piece_pts = ps[:, None] + np.where(cf4[:, None], np.array([_C1, _C2])[None, :],
+                                       np.array([0.25, 0.75])[None, :]) * pl[:, None]
     k_pc = _stiffness_at(meshes, piece_pts, revolutions)  # (C, n_pieces, 2)
     if owner.size:
         # Pieces are sorted by interval: `first` marks where each interval's run begins,
@@ -875,9 +890,7 @@ def _grid_maps(
                 # Later exponentials multiply from the left (applied after the earlier ones).
                 prod = e if prod is None else e @ prod
         if n_tail:
-            k_in = kr[:, 2 * m : 2 * m + 2]
-            kdot = (k_in[:, 1] - k_in[:, 0]) / (0.5 * tail_total / speed)  # [N/m per s]
-            prod = tail_table.product(k_in.mean(axis=1), kdot) @ prod
+            prod = tail_table.maps(tail_total / speed, kr[:, 2 * m], kr[:, 2 * m + 1]) @ prod
         if repeat is not None:
             prod = prod[repeat]  # every interval of the work list gets its class's map
         n0 = int(np.count_nonzero(rc == 0))  # the work list is ordered by mesh
@@ -914,19 +927,11 @@ def _grid_maps(
                 # ka is applied first (the right factor), as _kappas orders them.
                 e_pc[sel_cf4] = _direct_expm(model, tau, kb) @ _direct_expm(model, tau, ka)
         # the tails, and the short last pieces after a jump: maps to first order in the
-        # stiffness slope, from the stiffness at a quarter and three quarters
+        # stiffness slope
         sel = grid.piece_tail[pi] == _TAILS
         if sel.any():
             k_in = k_pc[pc[sel], pi[sel]]
-            kbar, length = k_in.mean(axis=-1), pl[pi[sel]]
-            kdot = (k_in[:, 1] - k_in[:, 0]) / ((length - 2 * inset[pi[sel]]) / speed)
-            whole = np.abs(length - tail_total) <= 1e-9 * tail_total  # the tabulated tails
-            e_tails = np.empty((kbar.size, _N_AUG, _N_AUG))
-            e_tails[whole] = tail_table.product(kbar[whole], kdot[whole])
-            if (~whole).any():
-                d0, d1 = _dyson_terms(model.a0, model.a1, length[~whole] / speed, kbar[~whole])
-                e_tails[~whole] = d0 + kdot[~whole, None, None] * d1
-            e_pc[sel] = e_tails
+            e_pc[sel] = tail_table.maps(pl[pi[sel]] / speed, k_in[:, 0], k_in[:, 1])
         # one product per (case, interval) pair of the work list
         pair_c, pair_g = np.nonzero(work_grp)
         pair_id = np.full((n_case, n_group), -1)

@@ -75,7 +75,6 @@ from ._engine import (
     _C1,
     _C2,
     _TAILS,
-    _dyson_terms,
     _ExpTable,
     _kappas,
     _max_substep,
@@ -650,9 +649,8 @@ class _Stepper:
                     prod = e if prod is None else e @ prod
             if tails:
                 k_in = k[:, 2 * m : 2 * m + 2]
-                kbar = k_in.mean(axis=1)
-                kdot = (k_in[:, 1] - k_in[:, 0]) / (0.5 * tail_total)  # [N/m per s]
-                prod = self._tail_table(kbar).product(kbar, kdot) @ prod
+                table = self._table(tail_total, k_in, tail=True)
+                prod = table.maps(tail_total, k_in[:, 0], k_in[:, 1]) @ prod
             out[regular] = prod
         self.cut_maps = (np.empty(0, dtype=int), np.empty(0), np.empty((0, size, size)))
         if split.any():
@@ -663,37 +661,31 @@ class _Stepper:
             self.cut_maps = (idx[o], times, partial)
         return out
 
-    def _table(self, tau: float, *kappas: np.ndarray) -> _ExpTable:
-        """The exponentials of length ``tau`` for the stiffness values ``kappas``.
+    def _table(self, tau: float, *kappas: np.ndarray, tail: bool = False) -> _ExpTable:
+        """The exponentials of length ``tau`` for the stiffness values ``kappas``, or
+        with ``tail`` the tail's maps (:class:`_TailTable`).
 
-        One table per length spans every value a CF4 exponential can take for
-        the curve's stiffness range, so it serves every chunk and every pass.
+        One table per length spans every value a CF4 exponential or the tail's centre
+        can take for the curve's stiffness range, so it serves every chunk and every
+        pass.
         """
+        kind = _TailTable if tail else _ExpTable
         lo = min(float(np.min(k)) for k in kappas)
         hi = max(float(np.max(k)) for k in kappas)
-        key = round(tau * 1e15)  # [fs]: lengths equal to round-off share a table
+        key = (tail, round(tau * 1e15))  # [fs]: lengths equal to round-off share a table
         table = self.tables.get(key)
         if table is None:
             k_min, k_max = self.k_range
-            # the CF4 weights a1 < 0 < a2 stretch the range of a1 k1 + a2 k2 beyond it
-            lo_all = min(2 * (_A2 * k_min + _A1 * k_max), k_min)
-            hi_all = max(2 * (_A2 * k_max + _A1 * k_min), k_max)
-            table = self.tables[key] = _ExpTable(self.a0, self.a1, tau, lo_all, hi_all)
+            if tail:  # a stiffness along the curve
+                lo_all, hi_all = k_min, k_max
+            else:
+                # the CF4 weights a1 < 0 < a2 stretch the range of a1 k1 + a2 k2 beyond it
+                lo_all = min(2 * (_A2 * k_min + _A1 * k_max), k_min)
+                hi_all = max(2 * (_A2 * k_max + _A1 * k_min), k_max)
+            table = self.tables[key] = kind(self.a0, self.a1, tau, lo_all, hi_all)
         if lo >= table.lo - 1e-9 * abs(table.lo) and hi <= table.hi + 1e-9 * abs(table.hi):
             return table
-        return _ExpTable(self.a0, self.a1, tau, lo, hi)  # outside the range: never seen
-
-    def _tail_table(self, kbar: np.ndarray) -> _TailTable:
-        """The tail's map over the curve's stiffness range (one table per stepper,
-        so it serves every chunk and every pass)."""
-        table = self.tables.get("tails")
-        lo, hi = float(np.min(kbar)), float(np.max(kbar))
-        if table is None:
-            table = self.tables["tails"] = _TailTable(self.a0, self.a1, sum(self.tails),
-                                                      *self.k_range)
-        if lo >= table.lo - 1e-9 * abs(table.lo) and hi <= table.hi + 1e-9 * abs(table.hi):
-            return table
-        return _TailTable(self.a0, self.a1, sum(self.tails), lo, hi)  # outside: never seen
+        return kind(self.a0, self.a1, tau, lo, hi)  # outside the range: never seen
 
     def _split_maps(
         self, t0: np.ndarray, cuts: list[np.ndarray], jumps: list[np.ndarray],
@@ -769,11 +761,8 @@ class _Stepper:
         nodes = np.where(cf4[:, None], np.array([_C1, _C2])[None, :], 0.5)
         # the tail (and a short last piece after a jump): the stiffness at a quarter and
         # three quarters gives its centre value and slope
-        inset = 0.25 * length
-        times = start[:, None] + nodes * length[:, None]
-        times[block] = np.column_stack([start[block] + inset[block],
-                                        start[block] + length[block] - inset[block]])
-        k = schedule.k(times, owner[own][:, None])
+        nodes[block] = [0.25, 0.75]
+        k = schedule.k(start[:, None] + nodes * length[:, None], owner[own][:, None])
         ka, kb = _kappas(k[:, 0], k[:, 1])  # of the CF4 pieces (unused for the tails)
         tau = 0.5 * length
         # CF4 exponentials of the tabulated length (whole substeps) from the table, the
@@ -782,18 +771,9 @@ class _Stepper:
         done = block.copy()
         if block.any():
             k_in = k[block]
-            kbar = k_in.mean(axis=1)
-            kdot = (k_in[:, 1] - k_in[:, 0]) / (length[block] - 2 * inset[block])
             tail_total = sum(self.tails)
-            whole = np.abs(length[block] - tail_total) <= 1e-9 * tail_total  # tabulated
-            e_block = np.empty((kbar.size, *self.a0.shape))
-            if whole.any():
-                e_block[whole] = self._tail_table(kbar[whole]).product(kbar[whole],
-                                                                       kdot[whole])
-            if (~whole).any():
-                d0, d1 = _dyson_terms(self.a0, self.a1, length[block][~whole], kbar[~whole])
-                e_block[~whole] = d0 + kdot[~whole, None, None] * d1
-            e[block] = e_block
+            e[block] = self._table(tail_total, k_in, tail=True).maps(
+                length[block], k_in[:, 0], k_in[:, 1])
         tau_t = 0.5 * self.h
         sel = cf4 & (np.abs(tau - tau_t) <= 1e-12 * tau_t)
         if sel.any():
