@@ -32,11 +32,14 @@ def cracked(box):
     return gc.mesh_stiffness(box.pair, crack=gc.Crack.from_fraction(box.pair, 1.0))
 
 
-def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False):
+def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False, pi=None):
     """Accelerations (6, n) from Radau in ``[rho, p]`` coordinates.
 
     The inputs are the operating torques, or the motor torque ``torque`` (n,) at the
-    samples, linear in between as python-control takes inputs. The stiffness is
+    samples, linear in between as python-control takes inputs. With
+    ``pi = (kp, ki, w_ref, xi0)`` a PI speed loop sets the motor torque instead:
+    ``M1 = kp e + ki xi``, ``xi' = e = w_ref - theta_m_dot``, ``w_ref`` (n,) [rad/s]
+    at the samples, linear in between, and ``xi0`` the integrator's initial state. The stiffness is
     ``mesh(2 pi f t)``, or with ``pinion`` ``mesh(theta1)`` of the pinion angle state.
     The integration restarts at every sample where the torque bends, and at every
     jump and kink of the curve (``mesh.step_angles()``): at fixed instants, or with
@@ -62,8 +65,14 @@ def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False):
     theta1 = shape[gc.STATE_NAMES.index("theta1")]  # theta1 = theta1 . [rho, p]
     steps = mesh.step_angles()
 
-    def force(tt):
-        m = np.interp(tt, t, m1)
+    theta_m_dot = shape[gc.STATE_NAMES.index("theta_m")]  # . [rho', p']
+
+    def force(tt, v=None, xi=None):
+        if pi is None:
+            m = np.interp(tt, t, m1)
+        else:
+            kp, ki, w_ref, _ = pi
+            m = kp * (np.interp(tt, t, w_ref) - theta_m_dot @ v) + ki * xi
         return b_w @ np.array([m, box.resolved_load_torque, 0.0, 0.0])
 
     def stiffness(tt, w, side):
@@ -73,17 +82,19 @@ def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False):
         lo, hi = side
         return mesh(min(max(theta1 @ w, lo + 1e-12), hi - 1e-12))
 
-    def accel(tt, w, v, side):
+    def accel(tt, w, v, side, xi=None):
         k = stiffness(tt, w, side)
-        return m_inv @ (force(tt) - (c0 + mu * k * gg) @ v - (k0 + k * gg) @ w)
+        return m_inv @ (force(tt, v, xi) - (c0 + mu * k * gg) @ v - (k0 + k * gg) @ w)
 
     proj = np.linalg.solve(shape, np.eye(6))
     z = np.concatenate([proj @ x0[:6], proj @ x0[6:]])
     z[6] += 2 * np.pi * f  # the rotation at the input speed
+    if pi is not None:
+        z = np.append(z, pi[3])  # the integrator's state
     scale = np.maximum(np.abs(z), 1e-12)
     revs = np.arange(int(np.floor(t[0] * f)) - 1, int(np.ceil(t[-1] * f * 1.5)) + 2)
     every = np.sort((steps[None, :] / (2 * np.pi) + revs[:, None]).ravel())  # [rev]
-    edges = list(t) if torque is not None else [t[0], t[-1]]
+    edges = list(t) if torque is not None or pi is not None else [t[0], t[-1]]
     if not pinion:
         cuts = every / f
         edges = np.union1d(edges, cuts[(cuts > t[0]) & (cuts < t[-1])])
@@ -95,7 +106,11 @@ def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False):
         j = np.searchsorted(every, turns + 1e-12)
         side = (2 * np.pi * every[j - 1], 2 * np.pi * every[j])
         def rhs(tt, zz, side=side):
-            return np.concatenate([zz[6:], accel(tt, zz[:6], zz[6:], side)])
+            xi = zz[12] if pi is not None else None
+            out = [zz[6:12], accel(tt, zz[:6], zz[6:12], side, xi)]
+            if pi is not None:
+                out.append([np.interp(tt, t, pi[2]) - theta_m_dot @ zz[6:12]])
+            return np.concatenate(out)
 
         def crossing(tt, zz, side=side):
             return theta1 @ zz[:6] - side[1]
@@ -109,7 +124,8 @@ def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False):
         for i in np.flatnonzero((t >= now) & (t <= stop)):
             zz = sol.sol(t[i])
             # at a sample on a jump the stiffness is the one after it, as simulate takes
-            acc[:, i] = shape @ accel(t[i], zz[:6], zz[6:], side)
+            xi = zz[12] if pi is not None else None
+            acc[:, i] = shape @ accel(t[i], zz[:6], zz[6:12], side, xi)
         z, now = sol.y[:, -1], stop
         if stop >= end:
             e += 1
@@ -220,4 +236,37 @@ def test_every_acceleration_of_a_pinion_run_up(box, cracked):
     u = np.vstack([m1, np.full(t.size, box.resolved_load_torque), 0 * t, 0 * t])
     res = gc.input_output_response(box.ltv(cracked, mesh_angle="pinion"), t, u, state)
     for name, err in _errors(res, ref, t.size).items():
+        assert err <= 1e-6, (name, err)
+
+
+@pytest.mark.parametrize("mesh_angle", ["nominal", "pinion"])
+def test_every_acceleration_of_a_pi_speed_loop(box, cracked, mesh_angle):
+    """The PI speed loop of the examples, its reference ramping by 5 % in 1.2 ms: the
+    motor torque now follows the motor's speed, and the integrator is a state of the
+    loop. Every acceleration, including the motor shaft's, which the feedback drives
+    directly. Measured at the nominal angle 2.8e-9 (theta1_ddot) to 8.0e-7 (y1_ddot),
+    at the pinion angle 3.9e-9 to 9.9e-8."""
+    import control as ct
+
+    r = box.rigid_body_mode
+    inertia = r @ box.mass_matrix() @ r  # [kg m^2] reflected to the pinion shaft
+    kp = inertia * 50.0  # crossover 50 rad/s
+    ki = kp * 50.0 / 5
+    pi = ct.ss(0, 1, ki, kp, inputs="e", outputs="M1", states="xi", name="pi")
+    error = ct.summing_junction(inputs=["w_ref", "-theta_m_dot"], output="e", name="error")
+    loop = ct.interconnect([box.ltv(cracked, mesh_angle=mesh_angle), pi, error],
+                           inputs=["w_ref", "M2"], outputs=list(gc.OUTPUT_NAMES),
+                           check_unused=False, name="loop")
+    steady = gc.simulate(box, cracked, revolutions=1, fs=FS)
+    t = steady.time[:N]
+    w1 = 2 * np.pi * box.input_speed
+    w_ref = w1 * (1 + 0.05 * t / t[-1])
+    xi0 = box.motor_torque / ki  # the integrator holds the operating torque
+    ref = _reference(box, cracked, steady.states[:, 0], t, pinion=mesh_angle == "pinion",
+                     pi=(kp, ki, w_ref, xi0))
+    x0 = steady.states[:, 0].copy()
+    x0[6:] += w1 * r
+    u = np.vstack([w_ref, np.full(t.size, box.resolved_load_torque)])
+    res = gc.input_output_response(loop, t, u, np.append(x0, xi0))
+    for name, err in _errors(res, ref, N).items():
         assert err <= 1e-6, (name, err)
