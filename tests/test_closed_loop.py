@@ -155,6 +155,28 @@ def test_closed_matrices_match_python_control(box, cracked):
     assert loop.nstates == ref.nstates
 
 
+def test_feedback_through_an_array_gain(box):
+    """ct.feedback(gearbox, K) with a numpy gain: python-control wraps K as a memoryless
+    NonlinearIOSystem, which is read back as the gain it is. At constant stiffness the
+    loop equals python-control's own ct.feedback of the frozen plant, simulated by
+    ct.forced_response."""
+    k = 3.2e8  # [N/m]
+    const = gc.MeshStiffness.from_samples(np.linspace(0, 2 * np.pi, 64, endpoint=False),
+                                          np.full(64, k), n_pinion=box.pair.n_pinion)
+    gain = np.zeros((4, 19))  # [N m s] motor torque against motor speed: a damper
+    gain[0, gc.OUTPUT_NAMES.index("theta_m_dot")] = 0.5
+    loop = ct.feedback(box.ltv(const), gain)
+    assert any(type(s).__name__ == "NonlinearIOSystem" for s in loop.syslist)
+    t = np.arange(300) / FS
+    u = np.vstack([np.full(t.size, 10.0), np.zeros((3, t.size))])  # [N m] a motor step
+    res = gc.input_output_response(loop, t, u)
+    lin = ct.forced_response(ct.feedback(box.statespace(k), gain), t, u)
+    for name in ("theta_m_dot", "y1_ddot", "delta"):
+        i = gc.OUTPUT_NAMES.index(name)
+        scale = np.max(np.abs(lin.outputs[i]))
+        assert np.max(np.abs(res.outputs[i] - lin.outputs[i])) <= 1e-8 * scale, name
+
+
 def test_signal_names_shapes_and_squeeze_follow_python_control(box, cracked):
     ltv = box.ltv(cracked)
     t = np.arange(50) / FS
@@ -186,6 +208,13 @@ def test_refuses_nonlinear_subsystems_by_name(box, cracked):
         gc.input_output_response(loop, np.arange(10) / FS, 0.0)
     with pytest.raises(TypeError, match="no GearboxLTV"):
         gc.input_output_response(ct.ss(-1, 1, 1, 0), np.arange(10) / FS, 0.0)
+    # a memoryless function of python-control's own kind that is not its gain wrapper
+    static = ct.nlsys(None, lambda t, x, u, p: 2.0 * u, inputs="e", outputs="M1",
+                      name="doubler")
+    loop = ct.interconnect([ltv, static, error], inputs=["w_ref", "M2"], outputs="y1_ddot",
+                           check_unused=False)
+    with pytest.raises(TypeError, match="'doubler'.*cannot be proven linear"):
+        gc.input_output_response(loop, np.arange(10) / FS, 0.0)
 
 
 def test_bad_time_points_and_inputs(box, cracked):

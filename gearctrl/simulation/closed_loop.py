@@ -4,8 +4,8 @@
 and returns the same ``control.TimeResponseData``, for a
 :class:`~gearctrl.simulation.GearboxLTV` alone or
 interconnected (``ct.interconnect``, ``ct.feedback``, series) with linear systems:
-``StateSpace``, ``TransferFunction``, static gains, summing junctions. It never calls a
-general ODE solver.
+``StateSpace``, ``TransferFunction``, static gains (also a number or array in
+``ct.feedback(sys, K)``), summing junctions. It never calls a general ODE solver.
 
 How it works
 ------------
@@ -193,10 +193,40 @@ def _refuse(sys: object, why: str) -> TypeError:
     )
 
 
+def _wrapped_gain(sys: object) -> np.ndarray | None:
+    """The matrix of a static gain that python-control wrapped as a memoryless
+    ``NonlinearIOSystem``, or None.
+
+    ``ct.feedback(gearbox, K)`` and ``K * gearbox`` with a number or an array ``K`` turn
+    it into a system whose output function is ``K @ u`` (``K * u``), because the
+    gearbox is not a ``StateSpace``. Only that conversion's own function is read back
+    (by its name and the gain it holds): any other memoryless function, a saturation
+    say, could look linear on trial inputs and is refused instead.
+    """
+    if not isinstance(sys, ct.NonlinearIOSystem) or isinstance(sys, ct.InterconnectedSystem):
+        return None
+    fn = getattr(sys, "outfcn", None)
+    code = getattr(fn, "__code__", None)
+    if (sys.nstates != 0 or code is None or code.co_freevars != ("sys",)
+            or not fn.__qualname__.startswith("_convert_to_iosystem.")):
+        return None
+    gain = fn.__closure__[0].cell_contents
+    if not isinstance(gain, int | float | np.number | np.ndarray):
+        return None
+    gain = np.atleast_2d(np.asarray(gain, dtype=float))
+    if gain.shape != (sys.noutputs, sys.ninputs):
+        return None
+    return gain
+
+
 def _affine_of(sys: object) -> _Affine | tuple[np.ndarray, ...]:
     """The affine form of ``sys``, or its (A, B, C, D) if it holds no GearboxLTV."""
     if isinstance(sys, GearboxLTV):
         return _gearbox_block(sys)
+    gain = _wrapped_gain(sys)
+    if gain is not None:
+        return (np.zeros((0, 0)), np.zeros((0, gain.shape[1])), np.zeros((gain.shape[0], 0)),
+                gain)
     if isinstance(sys, ct.TransferFunction):
         sys = ct.tf2ss(sys)
     if isinstance(sys, ct.StateSpace):
@@ -205,6 +235,9 @@ def _affine_of(sys: object) -> _Affine | tuple[np.ndarray, ...]:
         return _linear_block(sys)
     if isinstance(sys, ct.InterconnectedSystem):
         return _interconnection(sys)
+    if isinstance(sys, ct.NonlinearIOSystem) and sys.nstates == 0:
+        raise _refuse(sys, "is a memoryless function that cannot be proven linear (for a "
+                      "gain K, pass ct.ss([], [], [], K) or ct.tf(K, 1))")
     raise _refuse(sys, "is neither linear nor a GearboxLTV")
 
 
