@@ -270,3 +270,23 @@ def test_every_acceleration_of_a_pi_speed_loop(box, cracked, mesh_angle):
     res = gc.input_output_response(loop, t, u, np.append(x0, xi0))
     for name, err in _errors(res, ref, N).items():
         assert err <= 1e-6, (name, err)
+
+
+def test_every_acceleration_at_a_high_speed(box):
+    """At 100 Hz the stiffness varies 3.3 times faster in time than at 30 Hz: the
+    substeps shrink with the speed (a fixed angle of the pinion above 30 Hz). Measured
+    1.4e-7 (y1_ddot) for simulate and the loop alike; with the 5 us of 30 Hz both left
+    3.6e-6 of y1_ddot's maximum."""
+    fast = box.replace(input_speed=100.0)
+    cracked = gc.mesh_stiffness(fast.pair, crack=gc.Crack.from_fraction(fast.pair, 1.0))
+    x0 = gc.simulate(fast, cracked, revolutions=1, fs=FS).states[:, 0]
+    res = gc.simulate(fast, cracked, duration=N / FS, fs=FS, steady_state=False,
+                      initial_state=x0)
+    ref = _reference(fast, cracked, x0, res.time)
+    state = x0.copy()
+    state[6:] += 2 * np.pi * fast.input_speed * fast.rigid_body_mode
+    u = [fast.motor_torque, fast.resolved_load_torque, 0.0, 0.0]
+    loop = gc.input_output_response(fast.ltv(cracked), res.time, u, state)
+    for out in (res, loop):
+        for name, err in _errors(out, ref, N).items():
+            assert err <= 1e-6, (name, err)

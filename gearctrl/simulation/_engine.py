@@ -49,7 +49,24 @@ _C1, _C2 = 0.5 - _SQRT3 / 6.0, 0.5 + _SQRT3 / 6.0
 _A1, _A2 = 0.25 - _SQRT3 / 6.0, 0.25 + _SQRT3 / 6.0
 
 _MAX_SUBSTEP = 1.0 / 200e3
-"""[s] Longest CF4 step (accuracy measured in docs/simulation.md)."""
+"""[s] Longest CF4 step at input speeds up to ``_SUBSTEP_SPEED`` (accuracy measured in
+docs/simulation.md)."""
+
+_SUBSTEP_SPEED = 30.0
+"""[Hz] Above this input speed the longest CF4 step is a fixed angle of the pinion,
+``2 pi _SUBSTEP_SPEED _MAX_SUBSTEP`` (0.94 mrad, 1/6667 of a revolution), and shrinks
+as ``1 / speed``: the stiffness varies along the angle, so at a higher speed it varies
+faster in time. Against a stiff reference on the cracked baseline (60 samples at
+50 kHz, every acceleration as a share of its maximum), 5 us at every speed left 7.3e-7
+at 30 Hz but 2.3e-6 at 50 Hz, 3.6e-6 at 100 Hz, 5.3e-6 at 200 Hz and 8.0e-6 at
+250 Hz; the fixed angle leaves 4.2e-7 (40 Hz), 3.7e-7 (50), 1.7e-7 (70), 1.4e-7 (100),
+5.1e-7 (150), 2.0e-7 (200) and 8.5e-7 (250 Hz). Below 30 Hz 5 us stays (1.6e-7 at
+10 Hz): the stiff couplings set a time scale of their own."""
+
+
+def _speed_substep(speed: float) -> float:
+    """[s] Longest CF4 step at the pinion speed ``speed`` [Hz] (``_SUBSTEP_SPEED``)."""
+    return _MAX_SUBSTEP * min(1.0, _SUBSTEP_SPEED / speed)
 
 
 _INTERP_TOL = 1e-10
@@ -670,10 +687,12 @@ def _make_grid(
     )
 
 
-def _max_substep(meshes: Sequence[MeshStiffness]) -> float:
-    """[s] Longest CF4 substep for these curves (also for the pieces of cut intervals).
+def _max_substep(meshes: Sequence[MeshStiffness], speed: float) -> float:
+    """[s] Longest CF4 substep for these curves at the pinion speed ``speed`` [Hz] (also
+    for the pieces of cut intervals).
 
-    A potential-energy curve is cut only at its jumps and steps ``_MAX_SUBSTEP``. A
+    A potential-energy curve is cut only at its jumps and steps ``_speed_substep`` (5 us
+    up to 30 Hz, a fixed angle above). A
     curve with kinks or steep ramps to cut at (``MeshStiffness.step_angles`` beyond its
     breakpoints: a coarsely sampled or measured curve, jumps smoothed over a sample)
     varies at the scale of its samples, and the stiff coupling follows it less
@@ -682,7 +701,7 @@ def _max_substep(meshes: Sequence[MeshStiffness]) -> float:
     3.0e-7 / 1.4e-7 / 1.8e-7. Such curves step half as long.
     """
     rough = any(m.step_angles().size > m.breakpoints.size for m in meshes)
-    return 0.5 * _MAX_SUBSTEP if rough else _MAX_SUBSTEP
+    return _speed_substep(speed) * (0.5 if rough else 1.0)
 
 
 def _interval_grid(

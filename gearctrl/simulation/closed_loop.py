@@ -79,6 +79,7 @@ from ._engine import (
     _kappas,
     _max_substep,
     _repeated_breaks,
+    _speed_substep,
     _stiff_tails,
     _TailTable,
 )
@@ -87,13 +88,16 @@ from .ltv import GearboxLTV
 
 __all__ = ["input_output_response"]
 
-_MAX_SUBSTEP = {"nominal": 5e-6, "pinion": 2.5e-6}
-"""[s] Longest CF4 substep per mesh-angle law. Measured against a stiff reference on the
-cracked baseline, as shares of the acceleration maximum over the revolution: at
-constant speed 10 us leaves 7e-6, 5 us 7e-7 (the open-loop simulator's step; also in
-the PI speed loop), 2.5 us 9e-8 (fourth order). A run-up changes the stiffness faster
-and excites the train harder: +20 % speed in 3 ms leaves 2.6e-6 at 5 us, 4e-7 at
-2.5 us, so the pinion law, made for changing speed, steps half as long."""
+_SUBSTEP_SHARE = {"nominal": 1.0, "pinion": 0.5}
+"""Longest CF4 substep per mesh-angle law, as a share of the open-loop simulator's
+(``_speed_substep``: 5 us up to 30 Hz, a fixed angle of the pinion above). Measured
+against a stiff reference on the cracked baseline at 30 Hz, as shares of the
+acceleration maximum over the revolution: at constant speed 10 us leaves 7e-6, 5 us
+7e-7 (also in the PI speed loop), 2.5 us 9e-8 (fourth order). A run-up changes the
+stiffness faster and excites the train harder: +20 % speed in 3 ms leaves 2.6e-6 at
+5 us, 4e-7 at 2.5 us, so the pinion law, made for changing speed, steps half as long.
+Its speed is the fastest the pinion turns in the record (from the mean-stiffness
+pass)."""
 _UNIFORM_RTOL = 1e-9
 """Time points whose spacing varies by more than this (relative) are refused."""
 _ANGLE_TOL = 1e-9
@@ -1148,9 +1152,15 @@ def input_output_response(
     mesh = ltv.mesh
     k_range = (float(np.min(mesh.stiffness)), float(np.max(mesh.stiffness)))
     # the stiff rates that set the tails: at the mean of the samples, as the simulator
-    stepper = _Stepper.build(aff, float(t[1] - t[0]), k_range, float(np.mean(mesh.stiffness)),
-                             min(_MAX_SUBSTEP[ltv.mesh_angle], _max_substep([mesh])), w,
-                             whole_steps=ltv.mesh_angle == "pinion")
+    share = _SUBSTEP_SHARE[ltv.mesh_angle]
+
+    def stepper_at(speed: float) -> _Stepper:
+        """The stepper whose substeps suit a pinion turning at up to ``speed`` [Hz]."""
+        substep = min(share * _speed_substep(speed), _max_substep([mesh], speed))
+        return _Stepper.build(aff, float(t[1] - t[0]), k_range, float(np.mean(mesh.stiffness)),
+                              substep, w, whole_steps=ltv.mesh_angle == "pinion")
+
+    stepper = stepper_at(ltv.gearbox.input_speed)
     message = "exact CF4 discretisation"
     if ltv.mesh_angle == "nominal":
         schedule = _Nominal(ltv)
@@ -1159,6 +1169,11 @@ def input_output_response(
     else:
         # the mean-stiffness pass: one map serves every interval (period 1)
         z, cuts = _propagate(stepper, t, w, z0, _Constant(mesh.mean), (1, 1))
+        # the substeps suit the fastest the pinion turns in the record (the later passes
+        # change the speed by the vibration only)
+        top = float(np.max(np.abs(z @ aff.theta1_dot))) / (2 * math.pi)  # [Hz]
+        if top > ltv.gearbox.input_speed:
+            stepper = stepper_at(top)
         changes = [math.inf]  # of the pinion angle [rad], pass by pass
         while changes[-1] > _ANGLE_TOL:
             if len(changes) > _MAX_ITER:

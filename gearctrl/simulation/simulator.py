@@ -26,7 +26,6 @@ from ..gearbox import INPUT_NAMES, OUTPUT_NAMES, STATE_NAMES, Gearbox
 from ..mesh import MeshStiffness
 from ._engine import (
     _GROWTH_TOL,
-    _MAX_SUBSTEP,
     _N_AUG,
     _TWO_PI,
     _about_static,
@@ -41,6 +40,7 @@ from ._engine import (
     _Reduced,
     _reduced_model,
     _spectral_radius,
+    _speed_substep,
     _steady_state,
     _stiffness_at,
 )
@@ -138,12 +138,12 @@ _COARSE_SUBSTEPS = 8
 def _coarse_intervals(speed: float) -> int:
     """Intervals per revolution for the map of a period of several revolutions.
 
-    Each interval takes ``_COARSE_SUBSTEPS`` CF4 steps of at most ``_MAX_SUBSTEP``, so
+    Each interval takes ``_COARSE_SUBSTEPS`` CF4 steps of at most ``_speed_substep``, so
     the map is as accurate as from one interval per step, with 8 times fewer maps to
     compose (over the 48 revolutions of the baseline's hunting period that is most of
     the cost).
     """
-    return max(1, math.ceil(1.0 / (speed * _COARSE_SUBSTEPS * _MAX_SUBSTEP) - 1e-9))
+    return max(1, math.ceil(1.0 / (speed * _COARSE_SUBSTEPS * _speed_substep(speed)) - 1e-9))
 
 
 def _check_balanced(gearbox: Gearbox) -> None:
@@ -233,7 +233,8 @@ def _run_checked(
     breaks = _period_breaks(meshes, n_rev_period)  # [periods]
     # the breaks where some curve jumps (the others are kinks and steep ramps)
     jumps = _period_breaks(meshes, n_rev_period, jumps=True)
-    substep = _max_substep(meshes)  # [s] shorter for curves rough at their samples
+    # [s] shorter for curves rough at their samples, and a fixed angle above 30 Hz
+    substep = _max_substep(meshes, speed)
     # The stiff rates barely depend on k, so the mean stiffness of the first curve serves
     # to place the stiff tail of every curve.
     k_ref = float(np.mean(meshes[0].stiffness))
@@ -332,7 +333,7 @@ def _run_checked(
         per_rev = math.ceil(float(ratio) / n_rev_period)
         if n_rev_period > 1:
             # the period's map is all that is needed here, and it is as accurate from
-            # long intervals of several CF4 steps of at most _MAX_SUBSTEP: fewer maps
+            # long intervals of several CF4 steps of at most _speed_substep: fewer maps
             per_rev = min(per_rev, _coarse_intervals(speed))
         n_rev = n_rev_period * per_rev
         if steady_state:
@@ -745,7 +746,7 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
         # The monodromy does not depend on how the revolution is cut, only on the accuracy of
         # each step: the finest substep length alone sets the grid (a whole number of
         # intervals per revolution, so that revolutions of a hunting period share maps).
-        n = (max(1, math.ceil(1.0 / (speed * _max_substep([mesh])) - 1e-9)) if n_rev == 1
+        n = (max(1, math.ceil(1.0 / (speed * _max_substep([mesh], speed)) - 1e-9)) if n_rev == 1
              else n_rev * _coarse_intervals(speed))
     else:
         fs = check_positive("fs", fs)
@@ -759,7 +760,7 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
     k_ref = float(np.mean(mesh.stiffness))
     cycle = speed / n_rev  # [Hz] frequency of the period
     grid = _interval_grid(model, cycle, breaks, k_ref, np.arange(n) / n, 1.0 / n,
-                          _period_breaks([mesh], n_rev, jumps=True), _max_substep([mesh]))
+                          _period_breaks([mesh], n_rev, jumps=True), _max_substep([mesh], speed))
     total = _Blocks(_grid_maps(model, [mesh], grid, cycle, n_rev)).total()[0]
     # The homogeneous block: the forcing column plays no part in the free vibration.
     phi = np.ascontiguousarray(total[:-1, :-1])
