@@ -290,3 +290,19 @@ def test_every_acceleration_at_a_high_speed(box):
     for out in (res, loop):
         for name, err in _errors(out, ref, N).items():
             assert err <= 1e-6, (name, err)
+
+
+def test_every_acceleration_with_lighter_gears(box):
+    """Gears half as heavy raise the mesh mode from 5.9 to 8.3 kHz: the substeps shrink
+    with its square above 6.6 kHz (to 3.2 us). Measured 4.2e-7 (y1_ddot); with the
+    baseline's 5 us 3.8e-6."""
+    light = box.replace(pinion_mass=box.pinion_mass / 2, gear_mass=box.gear_mass / 2,
+                        pinion_inertia=box.pinion_inertia / 2,
+                        gear_inertia=box.gear_inertia / 2)
+    cracked = gc.mesh_stiffness(light.pair, crack=gc.Crack.from_fraction(light.pair, 1.0))
+    x0 = gc.simulate(light, cracked, revolutions=1, fs=FS).states[:, 0]
+    res = gc.simulate(light, cracked, duration=N / FS, fs=FS, steady_state=False,
+                      initial_state=x0)
+    ref = _reference(light, cracked, x0, res.time)
+    for name, err in _errors(res, ref, N).items():
+        assert err <= 1e-6, (name, err)

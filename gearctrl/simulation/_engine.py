@@ -63,10 +63,37 @@ at 30 Hz but 2.3e-6 at 50 Hz, 3.6e-6 at 100 Hz, 5.3e-6 at 200 Hz and 8.0e-6 at
 5.1e-7 (150), 2.0e-7 (200) and 8.5e-7 (250 Hz). Below 30 Hz 5 us stays (1.6e-7 at
 10 Hz): the stiff couplings set a time scale of their own."""
 
+_SUBSTEP_MESH_MODE = 6600.0
+"""[Hz] Above this frequency of the mesh mode (:func:`_mesh_mode_frequency`) the longest
+CF4 step shrinks as ``(_SUBSTEP_MESH_MODE / f)**2``. The step's error grows with the
+mode that the stiffness drives: against the stiff reference at 30 Hz and 5 us, the
+baseline (mesh mode 5.9 kHz) left 7.3e-7 of the acceleration maximum and the paper's
+20/30 design (6.6 kHz) 8.5e-7, but the baseline with its gears 2 and 5 times lighter
+(8.3 and 13.1 kHz) 3.8e-6 and 3.7e-5; at 2.5 us these left 3.0e-7 and 3.3e-6, so the
+error grows faster than the fourth power of the mode's frequency at a fixed step, and
+the rule takes the square for the step (1.6e-7 and 1.1e-7 with it). Empirical: a
+design far from these may need its own check (docs/simulation.md)."""
 
-def _speed_substep(speed: float) -> float:
-    """[s] Longest CF4 step at the pinion speed ``speed`` [Hz] (``_SUBSTEP_SPEED``)."""
-    return _MAX_SUBSTEP * min(1.0, _SUBSTEP_SPEED / speed)
+
+def _mesh_mode_frequency(gearbox: Gearbox, k: float) -> float:
+    """[Hz] The undamped natural frequency of the mode that holds the largest share of
+    the mesh's strain energy at the stiffness ``k`` [N/m] (95 % of it on the baseline,
+    5.9 kHz): the mode that the stiffness variation drives."""
+    parts = gearbox.mesh_affine_parts()
+    w2, shapes = scipy.linalg.eigh(parts.k0 + k * np.outer(parts.g, parts.g),
+                                   gearbox.mass_matrix())
+    strain = k * (parts.g @ shapes) ** 2  # mesh strain energy per unit modal energy
+    share = np.where(w2 > 1e-9 * w2.max(), strain / np.maximum(w2, 1e-300), 0.0)
+    return math.sqrt(max(float(w2[np.argmax(share)]), 0.0)) / _TWO_PI
+
+
+def _base_substep(gearbox: Gearbox, meshes: Sequence[MeshStiffness], speed: float) -> float:
+    """[s] Longest CF4 step of a potential-energy curve for ``gearbox`` with ``meshes``
+    at the pinion speed ``speed`` [Hz]: 5 us, shorter above 30 Hz
+    (``_SUBSTEP_SPEED``) and for a mesh mode above 6.6 kHz (``_SUBSTEP_MESH_MODE``)."""
+    mode = max(_mesh_mode_frequency(gearbox, m.mean) for m in meshes)
+    return (_MAX_SUBSTEP * min(1.0, _SUBSTEP_SPEED / speed)
+            * min(1.0, (_SUBSTEP_MESH_MODE / mode) ** 2))
 
 
 _INTERP_TOL = 1e-10
@@ -505,7 +532,12 @@ def _direct_expm(model: _Reduced, tau: np.ndarray, kappa: np.ndarray) -> np.ndar
     return _expm_balanced(a)
 
 
-def _stiff_tails(a: np.ndarray, substep: float) -> tuple[float, ...]:
+_STIFF_RATIO = 5.0
+"""A mode with ``rate * substep`` above this is stiff at that substep (see
+:func:`_stiff_tails`)."""
+
+
+def _stiff_tails(a: np.ndarray, substep: float, interval: float) -> tuple[float, ...]:
     """[s] The tail that ends every sample interval: ``(10 / rate,)`` for the slowest
     stiff rate, or ``()`` when no mode is stiff at this substep.
 
@@ -520,8 +552,15 @@ def _stiff_tails(a: np.ndarray, substep: float) -> tuple[float, ...]:
     forgets CF4's lag (``exp(-10)`` of it, for the slowest) and settles where the
     physics puts it, ``1 / rate`` behind its moving equilibrium.
 
-    Rates with ``rate * substep > 40`` count as stiff (the tail then takes at most a
-    quarter of a substep). ``a`` is the state matrix at a reference stiffness (the stiff
+    Rates with ``rate * substep > 5`` count as stiff (the tail is then at most two
+    substeps long), if their tail fits in half the sample ``interval`` [s]. With a
+    threshold of 40 the 1.1e8 1/s mode went untailed
+    below 0.36 us substeps (speeds above 400 Hz, or 200 Hz on rough curves): at 100 Hz
+    with 0.225 us substeps ``theta_b_ddot`` came out 1.1e-5 of its maximum wrong (at
+    0.45 us 2.9e-8), and with a threshold of 10 at 0.09 us 2.5e-6; now 5.5e-8 at both.
+    Left untailed is a mode of ``2 < rate * substep < 5``, whose CF4 relaxation is
+    partial: for the 1.1e8 1/s mode that takes substeps below 50 ns (above 3 kHz).
+    ``a`` is the state matrix at a reference stiffness (the stiff
     rates, from the coupling damping, barely depend on the mesh stiffness, so one value
     serves the whole revolution).
 
@@ -533,7 +572,8 @@ def _stiff_tails(a: np.ndarray, substep: float) -> tuple[float, ...]:
     (``theta_b_ddot`` 4.9e-5 wrong on the steady state's 3.3 us substeps).
     """
     rates = np.sort(-np.linalg.eigvals(a).real)
-    stiff = rates[rates * substep > 40.0]
+    stiff = rates[(rates * substep > _STIFF_RATIO) & (10.0 / np.maximum(rates, 1e-300)
+                                                     <= 0.5 * interval)]
     return (10.0 / float(stiff[0]),) if stiff.size else ()
 
 
@@ -687,12 +727,12 @@ def _make_grid(
     )
 
 
-def _max_substep(meshes: Sequence[MeshStiffness], speed: float) -> float:
+def _max_substep(gearbox: Gearbox, meshes: Sequence[MeshStiffness], speed: float) -> float:
     """[s] Longest CF4 substep for these curves at the pinion speed ``speed`` [Hz] (also
     for the pieces of cut intervals).
 
-    A potential-energy curve is cut only at its jumps and steps ``_speed_substep`` (5 us
-    up to 30 Hz, a fixed angle above). A
+    A potential-energy curve is cut only at its jumps and steps ``_base_substep`` (5 us
+    on the baseline up to 30 Hz). A
     curve with kinks or steep ramps to cut at (``MeshStiffness.step_angles`` beyond its
     breakpoints: a coarsely sampled or measured curve, jumps smoothed over a sample)
     varies at the scale of its samples, and the stiff coupling follows it less
@@ -701,7 +741,7 @@ def _max_substep(meshes: Sequence[MeshStiffness], speed: float) -> float:
     3.0e-7 / 1.4e-7 / 1.8e-7. Such curves step half as long.
     """
     rough = any(m.step_angles().size > m.breakpoints.size for m in meshes)
-    return _speed_substep(speed) * (0.5 if rough else 1.0)
+    return _base_substep(gearbox, meshes, speed) * (0.5 if rough else 1.0)
 
 
 def _interval_grid(
@@ -727,7 +767,7 @@ def _interval_grid(
     m = max(1, math.ceil(seconds / max_substep - 1e-9))
     # the state matrix at the mean stiffness, without the forcing column
     a = model.a0[:-1, :-1] + k_ref * model.a1[:-1, :-1]
-    tails = tuple(t * speed for t in _stiff_tails(a, seconds / m))
+    tails = tuple(t * speed for t in _stiff_tails(a, seconds / m, seconds))
     return _make_grid(starts, step, m, breaks, tails, max_substep * speed, jumps)
 
 

@@ -75,11 +75,11 @@ from ._engine import (
     _C1,
     _C2,
     _TAILS,
+    _base_substep,
     _ExpTable,
     _kappas,
     _max_substep,
     _repeated_breaks,
-    _speed_substep,
     _stiff_tails,
     _TailTable,
 )
@@ -90,7 +90,8 @@ __all__ = ["input_output_response"]
 
 _SUBSTEP_SHARE = {"nominal": 1.0, "pinion": 0.5}
 """Longest CF4 substep per mesh-angle law, as a share of the open-loop simulator's
-(``_speed_substep``: 5 us up to 30 Hz, a fixed angle of the pinion above). Measured
+(``_base_substep``: 5 us on the baseline up to 30 Hz, a fixed angle of the pinion above,
+shorter for a faster mesh mode). Measured
 against a stiff reference on the cracked baseline at 30 Hz, as shares of the
 acceleration maximum over the revolution: at constant speed 10 us leaves 7e-6, 5 us
 7e-7 (also in the PI speed loop), 2.5 us 9e-8 (fourth order). A run-up changes the
@@ -561,7 +562,7 @@ class _Constant:
 def _substeps(a: np.ndarray, dt: float, max_substep: float) -> tuple[int, float, tuple]:
     """CF4 substeps of an interval ``dt`` [s]: their count, length and the stiff tail."""
     m = max(1, math.ceil(dt / max_substep - 1e-9))
-    tails = _stiff_tails(a, dt / m)
+    tails = _stiff_tails(a, dt / m, dt)
     return m, (dt - sum(tails)) / m, tails
 
 
@@ -1156,7 +1157,8 @@ def input_output_response(
 
     def stepper_at(speed: float) -> _Stepper:
         """The stepper whose substeps suit a pinion turning at up to ``speed`` [Hz]."""
-        substep = min(share * _speed_substep(speed), _max_substep([mesh], speed))
+        box = ltv.gearbox
+        substep = min(share * _base_substep(box, [mesh], speed), _max_substep(box, [mesh], speed))
         return _Stepper.build(aff, float(t[1] - t[0]), k_range, float(np.mean(mesh.stiffness)),
                               substep, w, whole_steps=ltv.mesh_angle == "pinion")
 

@@ -29,6 +29,7 @@ from ._engine import (
     _N_AUG,
     _TWO_PI,
     _about_static,
+    _base_substep,
     _Blocks,
     _check_gearbox_mesh,
     _Grid,
@@ -40,7 +41,6 @@ from ._engine import (
     _Reduced,
     _reduced_model,
     _spectral_radius,
-    _speed_substep,
     _steady_state,
     _stiffness_at,
 )
@@ -135,15 +135,17 @@ _COARSE_SUBSTEPS = 8
 """CF4 steps per interval of a period map over several revolutions (a hunting period)."""
 
 
-def _coarse_intervals(speed: float) -> int:
+def _coarse_intervals(gearbox: Gearbox, meshes: Sequence[MeshStiffness]) -> int:
     """Intervals per revolution for the map of a period of several revolutions.
 
-    Each interval takes ``_COARSE_SUBSTEPS`` CF4 steps of at most ``_speed_substep``, so
+    Each interval takes ``_COARSE_SUBSTEPS`` CF4 steps of at most ``_base_substep``, so
     the map is as accurate as from one interval per step, with 8 times fewer maps to
     compose (over the 48 revolutions of the baseline's hunting period that is most of
     the cost).
     """
-    return max(1, math.ceil(1.0 / (speed * _COARSE_SUBSTEPS * _speed_substep(speed)) - 1e-9))
+    speed = gearbox.input_speed
+    substep = _base_substep(gearbox, meshes, speed)
+    return max(1, math.ceil(1.0 / (speed * _COARSE_SUBSTEPS * substep) - 1e-9))
 
 
 def _check_balanced(gearbox: Gearbox) -> None:
@@ -234,7 +236,7 @@ def _run_checked(
     # the breaks where some curve jumps (the others are kinks and steep ramps)
     jumps = _period_breaks(meshes, n_rev_period, jumps=True)
     # [s] shorter for curves rough at their samples, and a fixed angle above 30 Hz
-    substep = _max_substep(meshes, speed)
+    substep = _max_substep(gearbox, meshes, speed)
     # The stiff rates barely depend on k, so the mean stiffness of the first curve serves
     # to place the stiff tail of every curve.
     k_ref = float(np.mean(meshes[0].stiffness))
@@ -333,8 +335,8 @@ def _run_checked(
         per_rev = math.ceil(float(ratio) / n_rev_period)
         if n_rev_period > 1:
             # the period's map is all that is needed here, and it is as accurate from
-            # long intervals of several CF4 steps of at most _speed_substep: fewer maps
-            per_rev = min(per_rev, _coarse_intervals(speed))
+            # long intervals of several CF4 steps of at most _base_substep: fewer maps
+            per_rev = min(per_rev, _coarse_intervals(gearbox, meshes))
         n_rev = n_rev_period * per_rev
         if steady_state:
             rev_grid = grid(np.arange(n_rev) / n_rev, 1.0 / n_rev)
@@ -746,8 +748,8 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
         # The monodromy does not depend on how the revolution is cut, only on the accuracy of
         # each step: the finest substep length alone sets the grid (a whole number of
         # intervals per revolution, so that revolutions of a hunting period share maps).
-        n = (max(1, math.ceil(1.0 / (speed * _max_substep([mesh], speed)) - 1e-9)) if n_rev == 1
-             else n_rev * _coarse_intervals(speed))
+        n = (max(1, math.ceil(1.0 / (speed * _max_substep(gearbox, [mesh], speed)) - 1e-9))
+             if n_rev == 1 else n_rev * _coarse_intervals(gearbox, [mesh]))
     else:
         fs = check_positive("fs", fs)
         ratio = Fraction(fs) / Fraction(speed) * n_rev  # samples per period, exactly
@@ -760,7 +762,8 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
     k_ref = float(np.mean(mesh.stiffness))
     cycle = speed / n_rev  # [Hz] frequency of the period
     grid = _interval_grid(model, cycle, breaks, k_ref, np.arange(n) / n, 1.0 / n,
-                          _period_breaks([mesh], n_rev, jumps=True), _max_substep([mesh], speed))
+                          _period_breaks([mesh], n_rev, jumps=True),
+                          _max_substep(gearbox, [mesh], speed))
     total = _Blocks(_grid_maps(model, [mesh], grid, cycle, n_rev)).total()[0]
     # The homogeneous block: the forcing column plays no part in the free vibration.
     phi = np.ascontiguousarray(total[:-1, :-1])
