@@ -306,3 +306,23 @@ def test_every_acceleration_with_lighter_gears(box):
     ref = _reference(light, cracked, x0, res.time)
     for name, err in _errors(res, ref, N).items():
         assert err <= 1e-6, (name, err)
+
+
+def test_max_substep_only_shortens_the_steps(box, cracked, window):
+    """``max_substep`` is a tighter bound: at 2.5 us the transient comes closer to the
+    reference (measured 1.0e-7 of y1_ddot against 7.3e-7 at the default 5 us), and a
+    looser bound than the rule's changes nothing."""
+    steady, ref = window
+    x0 = steady.states[:, 0]
+
+    def worst(**kw):
+        res = gc.simulate(box, cracked, duration=N / FS, fs=FS, steady_state=False,
+                          initial_state=x0, **kw)
+        return max(_errors(res, ref, N).values()), res.outputs
+
+    default, y_default = worst()
+    fine, _ = worst(max_substep=2.5e-6)
+    assert fine < default / 4
+    assert np.array_equal(worst(max_substep=20e-6)[1], y_default)
+    with pytest.raises(ValueError, match="Did you mean"):
+        gc.simulate(box, cracked, revolutions=1, max_substep=5.0)

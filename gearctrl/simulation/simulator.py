@@ -148,6 +148,17 @@ def _coarse_intervals(gearbox: Gearbox, meshes: Sequence[MeshStiffness]) -> int:
     return max(1, math.ceil(1.0 / (speed * _COARSE_SUBSTEPS * substep) - 1e-9))
 
 
+def _check_max_substep(value: object) -> float:
+    """[s] A user's bound on the CF4 substep: positive, and in seconds."""
+    value = check_positive("max_substep", value)
+    if value > 1e-3:
+        raise ValueError(
+            f"max_substep is in seconds and bounds the CF4 substep (5 us by default); got "
+            f"{value:g} s. Did you mean {value:g} us, i.e. max_substep={value * 1e-6:g}?"
+        )
+    return value
+
+
 def _check_balanced(gearbox: Gearbox) -> None:
     if not gearbox.is_balanced:
         raise ValueError(
@@ -193,6 +204,7 @@ def _run_checked(
     steady_state: object,
     initial_state: object,
     return_states: object,
+    max_substep: object = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, list[str]]:
     """Shared core: time (n,), outputs (C, n_out, n), states (C, 12, n) or None."""
     if not isinstance(gearbox, Gearbox):
@@ -237,6 +249,8 @@ def _run_checked(
     jumps = _period_breaks(meshes, n_rev_period, jumps=True)
     # [s] shorter for curves rough at their samples, and a fixed angle above 30 Hz
     substep = _max_substep(gearbox, meshes, speed)
+    if max_substep is not None:
+        substep = min(substep, _check_max_substep(max_substep))
     # The stiff rates barely depend on k, so the mean stiffness of the first curve serves
     # to place the stiff tail of every curve.
     k_ref = float(np.mean(meshes[0].stiffness))
@@ -428,6 +442,7 @@ def simulate(
     initial_state: object = None,
     return_states: bool = True,
     squeeze: bool | None = None,
+    max_substep: float | None = None,
 ) -> ct.TimeResponseData:
     """Vibration of the gearbox at constant input speed under a time-varying mesh stiffness.
 
@@ -437,7 +452,8 @@ def simulate(
     displacement, velocity and acceleration outputs of ``theta1 .. theta_b`` are the
     vibration about the rigid rotation at constant speed (``y1``, ``y2`` and ``delta``
     have no rigid part). The method is exact to the accuracy of a fourth-order
-    commutator-free Magnus scheme on substeps of at most 5 us; see the module docstring
+    commutator-free Magnus scheme on substeps of at most 5 us (on the baseline at up to
+    30 Hz, shorter beyond: ``max_substep``); see the module docstring
     and ``docs/simulation.md``.
 
     Parameters
@@ -471,6 +487,11 @@ def simulate(
         exactly one output is simulated, so ``outputs="y1"`` gives shape (n,), as
         python-control's single-output responses do; True removes every axis of
         length 1 (of outputs and states), False none (``outputs`` is (n_outputs, n)).
+    max_substep : float, optional
+        [s] A tighter bound on the CF4 substep than the default rule (5 us on the
+        baseline, shorter at speeds above 30 Hz and for a mesh mode above 6.6 kHz; see
+        docs/simulation.md). Only ever shortens the substeps: halve it and compare the
+        two records to check the convergence of a design unlike the baseline.
 
     Returns
     -------
@@ -522,6 +543,7 @@ def simulate(
         steady_state=steady_state,
         initial_state=initial_state,
         return_states=return_states,
+        max_substep=max_substep,
     )
     n = y.shape[-1]
     time = np.arange(n) / float(fs)
@@ -578,6 +600,7 @@ def simulate_batch(
     initial_state: object = None,
     return_states: bool = False,
     squeeze: bool | None = None,
+    max_substep: float | None = None,
 ) -> ct.TimeResponseData:
     """:func:`simulate` for several mesh stiffness curves at once (e.g. a crack sweep).
 
@@ -614,6 +637,11 @@ def simulate_batch(
         As in :func:`simulate`: None (default) drops the output axis when exactly one
         output is simulated (``outputs`` (n_meshes, n)), True every axis of length 1,
         False none (``outputs`` (n_outputs, n_meshes, n)).
+    max_substep : float, optional
+        [s] A tighter bound on the CF4 substep than the default rule (5 us on the
+        baseline, shorter at speeds above 30 Hz and for a mesh mode above 6.6 kHz; see
+        docs/simulation.md). Only ever shortens the substeps: halve it and compare the
+        two records to check the convergence of a design unlike the baseline.
 
     Returns
     -------
@@ -656,6 +684,7 @@ def simulate_batch(
         steady_state=steady_state,
         initial_state=initial_state,
         return_states=return_states,
+        max_substep=max_substep,
     )
     n = y.shape[-1]
     time = np.arange(n) / float(fs)
