@@ -138,6 +138,20 @@ def _errors(res, ref, n):
             for j, (name, i) in enumerate(zip(ACCELERATIONS, rows, strict=True))}
 
 
+def _transient(box, mesh, n):
+    """The periodic state at t = 0, simulate's transient from it over ``n`` samples at
+    50 kHz, and the reference's accelerations at those samples."""
+    x0 = gc.simulate(box, mesh, revolutions=1, fs=FS).states[:, 0]
+    res = gc.simulate(box, mesh, duration=n / FS, fs=FS, steady_state=False,
+                      initial_state=x0)
+    return x0, res, _reference(box, mesh, x0, res.time)
+
+
+def _assert_within(res, ref, n, bound=1e-6):
+    for name, err in _errors(res, ref, n).items():
+        assert err <= bound, (name, err)
+
+
 N = 60  # samples: 1.2 ms, the cracked tooth's entry at t = 0 and a tooth exit
 
 
@@ -172,13 +186,8 @@ def test_every_acceleration_on_a_coarse_curve(box):
     healthy = gc.mesh_stiffness(box.pair)
     a = np.linspace(0, 2 * np.pi, 256, endpoint=False)
     curve = gc.MeshStiffness.from_samples(a, healthy(a), n_pinion=box.pair.n_pinion)
-    n = 100
-    x0 = gc.simulate(box, curve, revolutions=1, fs=FS).states[:, 0]
-    res = gc.simulate(box, curve, duration=n / FS, fs=FS, steady_state=False,
-                      initial_state=x0)
-    ref = _reference(box, curve, x0, res.time)
-    for name, err in _errors(res, ref, n).items():
-        assert err <= 1e-6, (name, err)
+    _, res, ref = _transient(box, curve, 100)
+    _assert_within(res, ref, 100)
 
 
 def test_every_acceleration_of_the_loop(box, cracked, window):
@@ -279,17 +288,13 @@ def test_every_acceleration_at_a_high_speed(box):
     3.6e-6 of y1_ddot's maximum."""
     fast = box.replace(input_speed=100.0)
     cracked = gc.mesh_stiffness(fast.pair, crack=gc.Crack.from_fraction(fast.pair, 1.0))
-    x0 = gc.simulate(fast, cracked, revolutions=1, fs=FS).states[:, 0]
-    res = gc.simulate(fast, cracked, duration=N / FS, fs=FS, steady_state=False,
-                      initial_state=x0)
-    ref = _reference(fast, cracked, x0, res.time)
+    x0, res, ref = _transient(fast, cracked, N)
     state = x0.copy()
     state[6:] += 2 * np.pi * fast.input_speed * fast.rigid_body_mode
     u = [fast.motor_torque, fast.resolved_load_torque, 0.0, 0.0]
     loop = gc.input_output_response(fast.ltv(cracked), res.time, u, state)
     for out in (res, loop):
-        for name, err in _errors(out, ref, N).items():
-            assert err <= 1e-6, (name, err)
+        _assert_within(out, ref, N)
 
 
 def test_every_acceleration_with_lighter_gears(box):
@@ -300,12 +305,8 @@ def test_every_acceleration_with_lighter_gears(box):
                         pinion_inertia=box.pinion_inertia / 2,
                         gear_inertia=box.gear_inertia / 2)
     cracked = gc.mesh_stiffness(light.pair, crack=gc.Crack.from_fraction(light.pair, 1.0))
-    x0 = gc.simulate(light, cracked, revolutions=1, fs=FS).states[:, 0]
-    res = gc.simulate(light, cracked, duration=N / FS, fs=FS, steady_state=False,
-                      initial_state=x0)
-    ref = _reference(light, cracked, x0, res.time)
-    for name, err in _errors(res, ref, N).items():
-        assert err <= 1e-6, (name, err)
+    _, res, ref = _transient(light, cracked, N)
+    _assert_within(res, ref, N)
 
 
 def test_max_substep_only_shortens_the_steps(box, cracked, window):

@@ -74,6 +74,7 @@ from ._engine import (
     _A2,
     _C1,
     _C2,
+    _SUBSTEP_SPEED,
     _TAILS,
     _base_substep,
     _ExpTable,
@@ -88,17 +89,18 @@ from .ltv import GearboxLTV
 
 __all__ = ["input_output_response"]
 
-_SUBSTEP_SHARE = {"nominal": 1.0, "pinion": 0.5}
-"""Longest CF4 substep per mesh-angle law, as a share of the open-loop simulator's
-(``_base_substep``: 5 us on the baseline up to 30 Hz, a fixed angle of the pinion above,
-shorter for a faster mesh mode). Measured
-against a stiff reference on the cracked baseline at 30 Hz, as shares of the
-acceleration maximum over the revolution: at constant speed 10 us leaves 7e-6, 5 us
-7e-7 (also in the PI speed loop), 2.5 us 9e-8 (fourth order). A run-up changes the
-stiffness faster and excites the train harder: +20 % speed in 3 ms leaves 2.6e-6 at
-5 us, 4e-7 at 2.5 us, so the pinion law, made for changing speed, steps half as long.
-Its speed is the fastest the pinion turns in the record (from the mean-stiffness
-pass)."""
+_PINION_SHARE = 0.5
+"""The pinion law's longest CF4 substep: this share of the open-loop simulator's at
+30 Hz (``_base_substep``: 5 us on the baseline, shorter for a faster mesh mode), or the
+simulator's at the speed if that is shorter (a fixed angle of the pinion above 30 Hz).
+Measured against a stiff reference on the cracked baseline at 30 Hz, as shares of the
+acceleration maximum: at constant speed 10 us leaves 7e-6, 5 us 7e-7 (also in the PI
+speed loop, which steps as the simulator), 2.5 us 9e-8 (fourth order). A run-up
+changes the stiffness faster and excites the train harder: +20 % speed in 3 ms leaves
+2.6e-6 at 5 us, 4e-7 at 2.5 us, so the pinion law, made for changing speed, steps half
+as long. At higher speeds the fixed angle is fine enough alone: the same run-up from
+100 Hz left 4.9e-7 at its 1.25 us, 5.4e-7 at half of it. The speed is the fastest the
+pinion turns in the record (from the mean-stiffness pass)."""
 _UNIFORM_RTOL = 1e-9
 """Time points whose spacing varies by more than this (relative) are refused."""
 _ANGLE_TOL = 1e-9
@@ -1153,16 +1155,17 @@ def input_output_response(
     mesh = ltv.mesh
     k_range = (float(np.min(mesh.stiffness)), float(np.max(mesh.stiffness)))
     # the stiff rates that set the tails: at the mean of the samples, as the simulator
-    share = _SUBSTEP_SHARE[ltv.mesh_angle]
+    box = ltv.gearbox
 
     def stepper_at(speed: float) -> _Stepper:
         """The stepper whose substeps suit a pinion turning at up to ``speed`` [Hz]."""
-        box = ltv.gearbox
-        substep = min(share * _base_substep(box, [mesh], speed), _max_substep(box, [mesh], speed))
+        substep = _max_substep(box, [mesh], speed)
+        if ltv.mesh_angle == "pinion":
+            substep = min(substep, _PINION_SHARE * _base_substep(box, [mesh], _SUBSTEP_SPEED))
         return _Stepper.build(aff, float(t[1] - t[0]), k_range, float(np.mean(mesh.stiffness)),
                               substep, w, whole_steps=ltv.mesh_angle == "pinion")
 
-    stepper = stepper_at(ltv.gearbox.input_speed)
+    stepper = stepper_at(box.input_speed)
     message = "exact CF4 discretisation"
     if ltv.mesh_angle == "nominal":
         schedule = _Nominal(ltv)
@@ -1174,7 +1177,7 @@ def input_output_response(
         # the substeps suit the fastest the pinion turns in the record (the later passes
         # change the speed by the vibration only)
         top = float(np.max(np.abs(z @ aff.theta1_dot))) / (2 * math.pi)  # [Hz]
-        if top > ltv.gearbox.input_speed:
+        if top > box.input_speed:
             stepper = stepper_at(top)
         changes = [math.inf]  # of the pinion angle [rad], pass by pass
         while changes[-1] > _ANGLE_TOL:
