@@ -71,8 +71,10 @@ baseline (mesh mode 5.9 kHz) left 7.3e-7 of the acceleration maximum and the pap
 20/30 design (6.6 kHz) 8.5e-7, but the baseline with its gears 2 and 5 times lighter
 (8.3 and 13.1 kHz) 3.8e-6 and 3.7e-5; at 2.5 us these left 3.0e-7 and 3.3e-6, so the
 error grows faster than the fourth power of the mode's frequency at a fixed step, and
-the rule takes the square for the step (1.6e-7 and 1.1e-7 with it). Empirical: a
-design far from these may need its own check (docs/simulation.md)."""
+the rule takes the square for the step: 3.2 and 1.27 us for those two, which left
+4.2e-7 against the stiff reference and 2.3e-7 against steps four times shorter. Empirical:
+a design far from these may need its own check (``simulate(..., max_substep=)``,
+docs/simulation.md)."""
 
 
 def _mesh_mode_frequency(gearbox: Gearbox, k: float) -> float:
@@ -554,12 +556,12 @@ def _stiff_tails(a: np.ndarray, substep: float, interval: float) -> tuple[float,
 
     Rates with ``rate * substep > 5`` count as stiff (the tail is then at most two
     substeps long), if their tail fits in half the sample ``interval`` [s]. With a
-    threshold of 40 the 1.1e8 1/s mode went untailed
-    below 0.36 us substeps (speeds above 400 Hz, or 200 Hz on rough curves): at 100 Hz
-    with 0.225 us substeps ``theta_b_ddot`` came out 1.1e-5 of its maximum wrong (at
-    0.45 us 2.9e-8), and with a threshold of 10 at 0.09 us 2.5e-6; now 5.5e-8 at both.
-    Left untailed is a mode of ``2 < rate * substep < 5``, whose CF4 relaxation is
-    partial: for the 1.1e8 1/s mode that takes substeps below 50 ns (above 3 kHz).
+    threshold of 40 the 1.1e8 1/s mode went untailed below 0.36 us substeps (speeds
+    above 400 Hz, or 200 Hz on rough curves): at 100 Hz with 0.225 us substeps
+    ``theta_b_ddot`` came out 1.1e-5 of its maximum wrong (at 0.45 us 2.9e-8), and with
+    a threshold of 10 at 0.09 us 2.5e-6; now 5.5e-8 at both. Left untailed is a mode
+    of ``2 < rate * substep < 5``, whose CF4 relaxation is partial: for the 1.1e8 1/s
+    mode that takes substeps below 50 ns (pinion speeds above 3 kHz).
     ``a`` is the state matrix at a reference stiffness (the stiff
     rates, from the coupling damping, barely depend on the mesh stiffness, so one value
     serves the whole revolution).
