@@ -91,7 +91,13 @@ def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False, pi=No
     z[6] += 2 * np.pi * f  # the rotation at the input speed
     if pi is not None:
         z = np.append(z, pi[3])  # the integrator's state
-    scale = np.maximum(np.abs(z), 1e-12)
+    # absolute tolerances per state from its size, floored at 1e-6 of the largest of its
+    # kind (displacements, velocities): a state that starts at zero (the rigid angle)
+    # would otherwise get an atol of 1e-25 that no step can meet
+    scale = np.abs(z)
+    for part in (slice(0, 6), slice(6, 12)):
+        scale[part] = np.maximum(scale[part], 1e-6 * scale[part].max())
+    scale = np.maximum(scale, 1e-12)
     revs = np.arange(int(np.floor(t[0] * f)) - 1, int(np.ceil(t[-1] * f * 1.5)) + 2)
     every = np.sort((steps[None, :] / (2 * np.pi) + revs[:, None]).ravel())  # [rev]
     edges = list(t) if torque is not None or pi is not None else [t[0], t[-1]]
@@ -165,7 +171,7 @@ def window(box, cracked):
 def test_every_acceleration_of_simulate(box, cracked, window):
     """Both grids of simulate: a third of a sample (the steady state over 2
     revolutions steps the 5000 phases of the 3-revolution grid, 2 substeps of 3.3 us)
-    and one interval per sample (a transient: 4 substeps of 5 us). Measured 1.8e-9
+    and one interval per sample (a transient: 4 substeps of 5 us). Measured 1.9e-9
     (theta1_ddot) to 1.8e-7 (y1_ddot), and 2.7e-9 to 7.3e-7 (y1_ddot); the reference
     at rtol 1e-11 gives the same. The former tails (one frozen exponential per stiff
     rate) left 2.0e-6 to 8.0e-6 on the transient, and 4.9e-5 of theta_b_ddot on the
@@ -181,7 +187,7 @@ def test_every_acceleration_of_simulate(box, cracked, window):
 def test_every_acceleration_on_a_coarse_curve(box):
     """A 256-point curve from samples, its jumps smoothed into steep ramps that the
     steppers cut every 0.8 us: the stiff modes lag a fast-moving stiffness there.
-    Measured 4e-10 (theta1_ddot) to 2.9e-7 (y1_ddot) over the first 100 samples (two
+    Measured 1.7e-10 (theta1_ddot) to 2.9e-7 (y1_ddot) over the first 100 samples (two
     ramps); the former tails left up to 4.3e-4 of the shaft accelerations."""
     healthy = gc.mesh_stiffness(box.pair)
     a = np.linspace(0, 2 * np.pi, 256, endpoint=False)
@@ -297,13 +303,15 @@ def test_every_acceleration_at_a_high_speed(box):
         _assert_within(out, ref, N)
 
 
-def test_every_acceleration_with_lighter_gears(box):
-    """Gears half as heavy raise the mesh mode from 5.9 to 8.3 kHz: the substeps shrink
-    with its square above 6.6 kHz (to 3.2 us). Measured 4.2e-7 (y1_ddot); with the
-    baseline's 5 us 3.8e-6."""
-    light = box.replace(pinion_mass=box.pinion_mass / 2, gear_mass=box.gear_mass / 2,
-                        pinion_inertia=box.pinion_inertia / 2,
-                        gear_inertia=box.gear_inertia / 2)
+@pytest.mark.parametrize("lighter", [2.0, 5.0])
+def test_every_acceleration_with_lighter_gears(box, lighter):
+    """Gears 2 and 5 times lighter raise the mesh mode from 5.9 to 8.3 and 13.1 kHz: the
+    substeps shrink with its square above 6.6 kHz (to 3.2 and 1.27 us). Measured
+    4.2e-7 and 2.3e-7 (y1_ddot); with the baseline's 5 us 3.8e-6 and 3.7e-5."""
+    light = box.replace(pinion_mass=box.pinion_mass / lighter,
+                        gear_mass=box.gear_mass / lighter,
+                        pinion_inertia=box.pinion_inertia / lighter,
+                        gear_inertia=box.gear_inertia / lighter)
     cracked = gc.mesh_stiffness(light.pair, crack=gc.Crack.from_fraction(light.pair, 1.0))
     _, res, ref = _transient(light, cracked, N)
     _assert_within(res, ref, N)
