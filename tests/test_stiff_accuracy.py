@@ -172,7 +172,7 @@ def test_every_acceleration_of_simulate(box, cracked, window):
     """Both grids of simulate: a third of a sample (the steady state over 2
     revolutions steps the 5000 phases of the 3-revolution grid, 2 substeps of 3.3 us)
     and one interval per sample (a transient: 4 substeps of 5 us). Measured 1.9e-9
-    (theta1_ddot) to 1.8e-7 (y1_ddot), and 2.7e-9 to 7.3e-7 (y1_ddot); the reference
+    (theta1_ddot) to 1.8e-7 (y1_ddot), and 2.6e-9 to 7.3e-7 (y1_ddot); the reference
     at rtol 1e-11 gives the same. The former tails (one frozen exponential per stiff
     rate) left 2.0e-6 to 8.0e-6 on the transient, and 4.9e-5 of theta_b_ddot on the
     steady state, whose 3.3 us substeps gave the 1.1e8 1/s mode no tail at all."""

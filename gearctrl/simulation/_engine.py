@@ -72,7 +72,7 @@ baseline (mesh mode 5.9 kHz) left 7.3e-7 of the acceleration maximum and the pap
 (8.3 and 13.1 kHz) 3.8e-6 and 3.7e-5; at 2.5 us these left 3.0e-7 and 3.3e-6, so the
 error grows faster than the fourth power of the mode's frequency at a fixed step, and
 the rule takes the square for the step: 3.2 and 1.27 us for those two, which left
-4.2e-7 against the stiff reference and 2.3e-7 against steps four times shorter. Empirical:
+4.2e-7 and 2.3e-7 against the stiff reference. Empirical:
 a design far from these may need its own check (``simulate(..., max_substep=)``,
 docs/simulation.md)."""
 
