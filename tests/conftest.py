@@ -1,6 +1,22 @@
-"""Fixtures shared by the report tests (one quick reproduction for all of them)."""
+"""Fixtures shared across the tests: the baseline gearbox, its mesh with a through-depth
+pinion crack, and one quick reproduction for all the report tests."""
 
 import pytest
+
+import gearctrl as gc
+
+
+@pytest.fixture(scope="module")
+def box():
+    """The baseline gearbox."""
+    return gc.baseline()
+
+
+@pytest.fixture(scope="module")
+def cracked(box):
+    """The baseline's mesh with a crack at the full centre-line depth (test_ltv and
+    test_control_fit override it with half that depth)."""
+    return gc.mesh_stiffness(box.pair, crack=gc.Crack.from_fraction(box.pair, 1.0))
 
 
 @pytest.fixture(scope="session")

@@ -11,16 +11,6 @@ import gearctrl as gc
 FS = 50e3  # [Hz]
 
 
-@pytest.fixture(scope="module")
-def box():
-    return gc.baseline()
-
-
-@pytest.fixture(scope="module")
-def cracked(box):
-    return gc.mesh_stiffness(box.pair, crack=gc.Crack.from_fraction(box.pair, 1.0))
-
-
 def _pi_parts(box):
     r = box.rigid_body_mode
     inertia = r @ box.mass_matrix() @ r  # [kg m^2] reflected to the pinion shaft

@@ -10,11 +10,6 @@ import gearctrl as gc
 from gearctrl.gearbox import OUTPUT_NAMES, SPLIT_STATE_NAMES
 
 
-@pytest.fixture(scope="module")
-def box():
-    return gc.baseline()
-
-
 def test_physical_default_keeps_the_named_states(box):
     sys = box.statespace()
     assert list(sys.state_labels) == list(gc.gearbox.STATE_NAMES)
@@ -104,6 +99,7 @@ def test_frequency_band_spans_modes_and_mesh(box):
 # -- squeeze: python-control's rule for one output ----------------------------------------
 @pytest.fixture(scope="module")
 def cracked(box):
+    # half the centre-line depth here (the shared fixture has the full depth)
     return gc.mesh_stiffness(box.pair, crack=gc.Crack.from_fraction(box.pair, 0.5))
 
 

@@ -21,11 +21,6 @@ SMALL = dict(revolutions=2, outputs=("y1_ddot", "delta"))
 
 
 @pytest.fixture(scope="module")
-def box():
-    return gc.baseline()
-
-
-@pytest.fixture(scope="module")
 def depths(box):
     q1 = gc.Crack.centre_line_depth(box.pair)
     return [0.0, 0.25 * q1, q1]

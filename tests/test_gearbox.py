@@ -13,11 +13,6 @@ K_MESH = 8.9e8  # [N/m] a typical mean mesh stiffness of the baseline pair
 
 
 @pytest.fixture(scope="module")
-def box():
-    return gc.baseline()
-
-
-@pytest.fixture(scope="module")
 def light_box(box):
     """The baseline with light damping, so that every elastic mode oscillates."""
     return box.replace(

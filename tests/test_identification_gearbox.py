@@ -28,11 +28,6 @@ DISPLACEMENTS = ["y1", "y2", "theta1", "theta2", "theta_m", "theta_b"]
 
 
 @pytest.fixture(scope="module")
-def box():
-    return gc.baseline()
-
-
-@pytest.fixture(scope="module")
 def modal(box):
     return gc.modal_analysis(box)
 

@@ -25,12 +25,8 @@ FS = 50e3
 
 
 @pytest.fixture(scope="module")
-def box():
-    return baseline()
-
-
-@pytest.fixture(scope="module")
 def cracked(box):
+    # half the centre-line depth here (the shared fixture has the full depth)
     return mesh_stiffness(box.pair, crack=Crack.from_fraction(box.pair, 0.5))
 
 

@@ -10,11 +10,6 @@ K_MESH = 3.0e8  # [N/m] near the baseline mean
 
 
 @pytest.fixture(scope="module")
-def box():
-    return gc.baseline()
-
-
-@pytest.fixture(scope="module")
 def res(box):
     return gc.modal_analysis(box, K_MESH)
 

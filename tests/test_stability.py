@@ -26,7 +26,7 @@ import scipy.optimize
 import scipy.special
 
 import gearctrl as gc
-from gearctrl.mesh import Crack, MeshStiffness, mesh_stiffness
+from gearctrl.mesh import MeshStiffness, mesh_stiffness
 from gearctrl.simulation import monodromy
 from gearctrl.stability import (
     SWEEP_QUANTITIES,
@@ -71,18 +71,8 @@ def reduced_state_matrix(box, k):
 
 
 @pytest.fixture(scope="module")
-def box():
-    return gc.baseline()
-
-
-@pytest.fixture(scope="module")
 def healthy(box):
     return mesh_stiffness(box.pair)
-
-
-@pytest.fixture(scope="module")
-def cracked(box):
-    return mesh_stiffness(box.pair, crack=Crack.from_fraction(box.pair, 1.0))
 
 
 # -- LTI special case ---------------------------------------------------------------

@@ -22,16 +22,6 @@ FS = 50e3  # [Hz]
 ACCELERATIONS = [n for n in gc.OUTPUT_NAMES if n.endswith("_ddot")]
 
 
-@pytest.fixture(scope="module")
-def box():
-    return gc.baseline()
-
-
-@pytest.fixture(scope="module")
-def cracked(box):
-    return gc.mesh_stiffness(box.pair, crack=gc.Crack.from_fraction(box.pair, 1.0))
-
-
 def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False, pi=None):
     """Accelerations (6, n) from Radau in ``[rho, p]`` coordinates.
 
