@@ -11,7 +11,7 @@ method is described in :mod:`gearctrl.simulation.ltv` and ``docs/simulation.md``
 - :class:`_ExpTable`: exponentials ``exp(tau A(k))`` interpolated in ``k`` on Chebyshev
   points, checked to ``_INTERP_TOL``;
 - :func:`_make_grid` / :func:`_interval_grid`: the CF4 substeps of each interval, cut at
-  the stiffness jumps, with the stiff tail of :func:`_stiff_tails`;
+  the stiffness jumps, with the stiff tail of :func:`_stiff_tail`;
 - :func:`_grid_maps`, :class:`_Blocks`: maps composed blockwise, then filled in;
 - :func:`_steady_state`: the periodic state from the monodromy matrix;
   :func:`_spectral_radius`: its largest multiplier modulus.
@@ -396,7 +396,7 @@ class _TailTable(_ExpTable):
     """The map over the tail that ends a sample interval, exact to first order in the
     stiffness slope across it.
 
-    Over the ``length`` [s] of the tail (:func:`_stiff_tails`, 93 ns here) the
+    Over the ``length`` [s] of the tail (:func:`_stiff_tail`, 93 ns here) the
     stiffness is ``k(s) = kbar + (s - length / 2) kdot``. The map is the time-ordered
     exponential, to first order in ``kdot`` (the Dyson series):
     ``T0 + kdot T1`` with ``T0 = exp(length A(kbar))`` and
@@ -536,12 +536,12 @@ def _direct_expm(model: _Reduced, tau: np.ndarray, kappa: np.ndarray) -> np.ndar
 
 _STIFF_RATIO = 5.0
 """A mode with ``rate * substep`` above this is stiff at that substep (see
-:func:`_stiff_tails`)."""
+:func:`_stiff_tail`)."""
 
 
-def _stiff_tails(a: np.ndarray, substep: float, interval: float) -> tuple[float, ...]:
-    """[s] The tail that ends every sample interval: ``(10 / rate,)`` for the slowest
-    stiff rate, or ``()`` when no mode is stiff at this substep.
+def _stiff_tail(a: np.ndarray, substep: float, interval: float) -> float:
+    """[s] The length of the tail that ends every sample interval: ``10 / rate`` for the
+    slowest stiff rate, or 0 when no mode is stiff at this substep.
 
     Within a CF4 substep much longer than ``1 / rate`` a stiff mode relaxes to the
     equilibrium of the averaged matrix, which belongs to the instant ``5/6`` of the way
@@ -576,14 +576,14 @@ def _stiff_tails(a: np.ndarray, substep: float, interval: float) -> tuple[float,
     rates = np.sort(-np.linalg.eigvals(a).real)
     stiff = rates[(rates * substep > _STIFF_RATIO) & (10.0 / np.maximum(rates, 1e-300)
                                                      <= 0.5 * interval)]
-    return (10.0 / float(stiff[0]),) if stiff.size else ()
+    return 10.0 / float(stiff[0]) if stiff.size else 0.0
 
 
 @dataclass(frozen=True)
 class _Grid:
     """Equal intervals ``[start_i, start_i + step]`` [rev] and how each is stepped.
 
-    An unsplit interval takes ``substeps`` CF4 steps over ``step - sum(tails)``, then the
+    An unsplit interval takes ``substeps`` CF4 steps over ``step - tail``, then the
     tail. An interval holding a breakpoint is cut into pieces there, one CF4 step
     each; its last piece ends with the tail when it is long enough (twice as long as
     the tail), and is one map of the tail's kind (``_TAILS``) otherwise.
@@ -592,7 +592,7 @@ class _Grid:
     starts: np.ndarray  # (n,) [rev]
     step: float  # [rev]
     substeps: int
-    tails: tuple[float, ...]  # [rev]
+    tail: float  # [rev] the stiff tail's length, 0 without one
     split: np.ndarray  # (n,) bool
     piece_owner: np.ndarray  # (n_pieces,) interval of each piece, pieces in time order
     piece_start: np.ndarray  # (n_pieces,) [rev]
@@ -616,7 +616,7 @@ def _make_grid(
     step: float,
     substeps: int,
     breaks: np.ndarray,
-    tails: tuple,
+    tail: float,
     piece_step: float,
     jumps: np.ndarray | None = None,
 ) -> _Grid:
@@ -630,7 +630,6 @@ def _make_grid(
     # make a piece of length ~1e-16 whose exponential is pure round-off
     tol = 1e-9 * step
     n = starts.size
-    tail_total = float(sum(tails))
     if breaks.size:
         # the jumps of every revolution the intervals touch (plus one on each side), so
         # intervals that wrap past 2 pi find theirs with one sorted search
@@ -646,7 +645,7 @@ def _make_grid(
         # 2e-4 of theta_b_ddot's maximum).
         for _ in range(int(count.max(initial=0))):
             last = first + count - 1
-            drop = (count > 0) & (allb[np.maximum(last, 0)] > starts + step - 2.0 * tail_total)
+            drop = (count > 0) & (allb[np.maximum(last, 0)] > starts + step - 2.0 * tail)
             drop &= ~alljump[np.maximum(last, 0)]
             if not drop.any():
                 break
@@ -676,16 +675,16 @@ def _make_grid(
             a, b = cuts[ok, j], cuts[ok, j + 1]
             last = cnt[ok] == j
             # only the last piece ends at the sample instant, so only it gets the stiff
-            # tails (and only when it is long enough to hold them twice over)
-            with_tail = last & (b - a > 2.0 * tail_total) & (tail_total > 0.0)
+            # tail (and only when it is long enough to hold it twice over)
+            with_tail = last & (b - a > 2.0 * tail) & (tail > 0.0)
             # A jump within two tails of the interval end (kinks there are not cut at):
             # the stiff modes are still relaxing from it at the sample, and a CF4 step
             # over the short last piece would put them on the equilibrium of its
             # averaged matrix (5e-6 of theta_m_ddot's maximum 300 ns after a tooth
             # entry). The whole piece is one map of the tail's kind instead: exact for
             # the relaxation, to first order in the stiffness slope.
-            short = last & ~with_tail & (tail_total > 0.0)
-            b_main = np.where(with_tail, b - tail_total, b)
+            short = last & ~with_tail & (tail > 0.0)
+            b_main = np.where(with_tail, b - tail, b)
             # The -1e-9 keeps a piece that is an exact multiple of piece_step from gaining an
             # extra substep through rounding.
             n_sub = np.maximum(1, np.ceil((b_main - a) / piece_step - 1e-9)).astype(int)
@@ -704,7 +703,7 @@ def _make_grid(
             # the tail as one piece: its map comes from _TailTable
             owner_l.append(idx[ok][with_tail])
             start_l.append(b_main[with_tail])
-            length_l.append(np.full(int(with_tail.sum()), tail_total))
+            length_l.append(np.full(int(with_tail.sum()), tail))
             tail_l.append(np.full(int(with_tail.sum()), _TAILS))
         owner = np.concatenate(owner_l)
         pstart = np.concatenate(start_l)
@@ -720,7 +719,7 @@ def _make_grid(
         starts=starts,
         step=step,
         substeps=substeps,
-        tails=tuple(tails),
+        tail=tail,
         split=split,
         piece_owner=owner,
         piece_start=pstart,
@@ -769,8 +768,8 @@ def _interval_grid(
     m = max(1, math.ceil(seconds / max_substep - 1e-9))
     # the state matrix at the mean stiffness, without the forcing column
     a = model.a0[:-1, :-1] + k_ref * model.a1[:-1, :-1]
-    tails = tuple(t * speed for t in _stiff_tails(a, seconds / m, seconds))
-    return _make_grid(starts, step, m, breaks, tails, max_substep * speed, jumps)
+    tail = _stiff_tail(a, seconds / m, seconds) * speed
+    return _make_grid(starts, step, m, breaks, tail, max_substep * speed, jumps)
 
 
 def _stiffness_at(
@@ -856,18 +855,15 @@ def _grid_maps(
     of pieces cut at breakpoints) from the batched Pade exponential.
     """
     n_case, n = len(meshes), grid.starts.size
-    m, tails = grid.substeps, grid.tails
-    n_tail = len(tails)
-    main = (grid.step - sum(tails)) / m  # [rev] CF4 substep of an unsplit interval
+    m, tail = grid.substeps, grid.tail
+    main = (grid.step - tail) / m  # [rev] CF4 substep of an unsplit interval
     base = np.empty((n, _N_AUG, _N_AUG))
     overrides = []
 
     # stiffness values: unsplit intervals at 2 m Gauss nodes, then at a quarter and
     # three quarters of the tail (their mean and slope give its map, _TailTable)
     regular = np.flatnonzero(~grid.split)
-    tail_total = float(sum(tails))
-    tail_mid = grid.step - tail_total + tail_total * np.array([0.25, 0.75]) if n_tail \
-        else np.empty(0)
+    tail_mid = grid.step - tail + tail * np.array([0.25, 0.75]) if tail else np.empty(0)
     offsets = np.concatenate(
         [(np.arange(m)[:, None] + np.array([_C1, _C2])[None, :]).ravel() * main, tail_mid]
     )
@@ -875,7 +871,7 @@ def _grid_maps(
                           revolutions)
     work_reg = _work_list(k_reg)
     rc, ri = np.nonzero(work_reg)
-    kr = k_reg[rc, ri]  # (n_work, 2 m + n_tail)
+    kr = k_reg[rc, ri]  # (n_work, 2 m, and 2 more with a tail)
     del k_reg
     # Over a period of several revolutions (a gear-tooth fault, the hunting period) most
     # intervals repeat one of another revolution: the same phase within the revolution,
@@ -930,14 +926,13 @@ def _grid_maps(
 
     # the tail of every sample instant: one table, over the centre stiffnesses of the
     # unsplit intervals' tails and the cut intervals' tail pieces
-    if n_tail:
+    if tail:
         centres = [0.5 * (kr[:, 2 * m] + kr[:, 2 * m + 1])]
-        sel = (grid.piece_tail[pi] == _TAILS) & (np.abs(pl[pi] - tail_total)
-                                                   <= 1e-9 * tail_total)
+        sel = (grid.piece_tail[pi] == _TAILS) & (np.abs(pl[pi] - tail) <= 1e-9 * tail)
         centres.append(k_pc[pc[sel], pi[sel]].mean(axis=-1))
         lo = min((float(c.min()) for c in centres if c.size), default=0.0)
         hi = max((float(c.max()) for c in centres if c.size), default=0.0)
-        tail_table = _TailTable(model.a0, model.a1, tail_total / speed, lo, hi)
+        tail_table = _TailTable(model.a0, model.a1, tail / speed, lo, hi)
 
     # unsplit intervals: product of the exponentials in time order
     if ri.size:
@@ -950,8 +945,8 @@ def _grid_maps(
                 e = cf4_table(kap[:, j])
                 # Later exponentials multiply from the left (applied after the earlier ones).
                 prod = e if prod is None else e @ prod
-        if n_tail:
-            prod = tail_table.maps(tail_total / speed, kr[:, 2 * m], kr[:, 2 * m + 1]) @ prod
+        if tail:
+            prod = tail_table.maps(tail / speed, kr[:, 2 * m], kr[:, 2 * m + 1]) @ prod
         if repeat is not None:
             prod = prod[repeat]  # every interval of the work list gets its class's map
         n0 = int(np.count_nonzero(rc == 0))  # the work list is ordered by mesh

@@ -81,7 +81,7 @@ from ._engine import (
     _kappas,
     _max_substep,
     _repeated_breaks,
-    _stiff_tails,
+    _stiff_tail,
     _TailTable,
 )
 from ._engine import _expm_balanced as _expm
@@ -561,11 +561,12 @@ class _Constant:
 # =====================================================================================
 # Transition maps of sample intervals
 # =====================================================================================
-def _substeps(a: np.ndarray, dt: float, max_substep: float) -> tuple[int, float, tuple]:
-    """CF4 substeps of an interval ``dt`` [s]: their count, length and the stiff tail."""
+def _substeps(a: np.ndarray, dt: float, max_substep: float) -> tuple[int, float, float]:
+    """CF4 substeps of an interval ``dt`` [s]: their count, length and the stiff tail's
+    length (0 without one)."""
     m = max(1, math.ceil(dt / max_substep - 1e-9))
-    tails = _stiff_tails(a, dt / m, dt)
-    return m, (dt - sum(tails)) / m, tails
+    tail = _stiff_tail(a, dt / m, dt)
+    return m, (dt - tail) / m, tail
 
 
 def _static_shift(aff: _Affine, active: np.ndarray) -> np.ndarray:
@@ -606,7 +607,7 @@ class _Stepper:
     dt: float
     substeps: int
     h: float
-    tails: tuple[float, ...]
+    tail: float  # [s] the stiff tail's length, 0 without one
     k_range: tuple[float, float]
     max_substep: float
     k_ref: float  # [N/m] the stiffness that sets the stiff rates of the tail
@@ -644,22 +645,22 @@ class _Stepper:
         a0[:n_z, n_z : n_z + n_a] += aff.a0 @ shift
         a1[:n_z, n_z : n_z + n_a] = aff.a1 @ shift
         a0[:n_z, n_z + n_a :] = -shift[:, np.searchsorted(active, ramp)]
-        m, h, tails = _substeps(aff.a0 + k_ref * aff.a1, dt, max_substep)
-        return cls(a0, a1, n_z, active, ramp, dt, m, h, tails, k_range, max_substep, k_ref,
+        m, h, tail = _substeps(aff.a0 + k_ref * aff.a1, dt, max_substep)
+        return cls(a0, a1, n_z, active, ramp, dt, m, h, tail, k_range, max_substep, k_ref,
                    shift=shift, whole_steps=whole_steps)
 
     def divided(self, parts: int) -> _Stepper:
         """The same loop stepped over intervals ``parts`` times shorter."""
         n_z = self.n_z
         dt = self.dt / parts
-        m, h, tails = _substeps(self.a0[:n_z, :n_z] + self.k_ref * self.a1[:n_z, :n_z], dt,
+        m, h, tail = _substeps(self.a0[:n_z, :n_z] + self.k_ref * self.a1[:n_z, :n_z], dt,
                                 self.max_substep)
-        return replace(self, dt=dt, substeps=m, h=h, tails=tails, tables={})
+        return replace(self, dt=dt, substeps=m, h=h, tail=tail, tables={})
 
     def cost(self) -> int:
         """Exponentials of one unsplit interval (each also one product; the tail is one
         interpolated map)."""
-        return 2 * self.substeps + (1 if self.tails else 0)
+        return 2 * self.substeps + (1 if self.tail else 0)
 
     def maps(self, t0: np.ndarray, schedule: object) -> np.ndarray:
         """Augmented maps (n, N, N) of the intervals ``[t0, t0 + dt]``."""
@@ -669,14 +670,13 @@ class _Stepper:
         cuts, jumps = schedule.cuts(t0, t0 + self.dt)
         split = np.array([c.size > 0 for c in cuts], dtype=bool)
         regular = np.flatnonzero(~split)
-        m, h, tails = self.substeps, self.h, self.tails
-        tail_total = sum(tails)
+        m, h, tail = self.substeps, self.h, self.tail
         if regular.size:
             nodes = (np.arange(m)[:, None] + np.array([_C1, _C2])[None, :]).ravel() * h
             # the tail's map takes the mean and the slope of the stiffness at a quarter
             # and three quarters of it (_TailTable)
-            tail_points = self.dt - tail_total + tail_total * np.array([0.25, 0.75]) \
-                if tails else np.empty(0)
+            tail_points = self.dt - tail + tail * np.array([0.25, 0.75]) if tail \
+                else np.empty(0)
             points = np.concatenate([nodes, tail_points])
             times = t0[regular][:, None] + points[None, :]
             k = schedule.k(times, owner[regular][:, None])
@@ -687,10 +687,10 @@ class _Stepper:
                 for kap in (ka[:, j], kb[:, j]):
                     e = table(kap)
                     prod = e if prod is None else e @ prod
-            if tails:
+            if tail:
                 k_in = k[:, 2 * m : 2 * m + 2]
-                table = self._table(tail_total, k_in, tail=True)
-                prod = table.maps(tail_total, k_in[:, 0], k_in[:, 1]) @ prod
+                table = self._table(tail, k_in, tail=True)
+                prod = table.maps(tail, k_in[:, 0], k_in[:, 1]) @ prod
             out[regular] = prod
         self.cut_maps = (np.empty(0, dtype=int), np.empty(0), np.empty((0, size, size)))
         if split.any():
@@ -737,31 +737,30 @@ class _Stepper:
         All pieces of all intervals are exponentiated in one batch and composed in time
         order, rank by rank (the i-th factor of every interval at once).
         """
-        tail_total = sum(self.tails)
+        tail = self.tail
         own, start, length, kind = [], [], [], []  # kind -1: CF4 substep, or _TAILS
         at_cut = []  # the piece ends on a cut: the state there is kept
         for j, (a0, c, jump) in enumerate(zip(t0, cuts, jumps, strict=True)):
             # kinks within two tails of the sample are not cut at: the tail's map
             # steps across them, as in the open-loop grid (_make_grid)
             keep = c.size
-            while keep and not jump[keep - 1] and c[keep - 1] > a0 + self.dt - 2.0 * tail_total:
+            while keep and not jump[keep - 1] and c[keep - 1] > a0 + self.dt - 2.0 * tail:
                 keep -= 1
             c, jump = c[:keep], jump[:keep]
             edges = np.concatenate([[a0], c, [a0 + self.dt]])
-            with_tail = tail_total > 0.0 and edges[-1] - edges[-2] > 2.0 * tail_total
+            with_tail = tail > 0.0 and edges[-1] - edges[-2] > 2.0 * tail
             # a jump within two tails of the sample (kinks there are not cut at): the
             # stiff modes are still relaxing from it at the sample instant, and a CF4
             # step over the short last piece would place them on the equilibrium of its
             # averaged matrix (2e-5 of theta_m_ddot's maximum 350 ns after a tooth
-            # entry). The whole piece is one map of the tails' kind instead: exact for
+            # entry). The whole piece is one map of the tail's kind instead: exact for
             # the relaxation, to first order in the stiffness slope.
-            short_end = tail_total > 0.0 and not with_tail and c.size > 0
-            frozen = []
+            short_end = tail > 0.0 and not with_tail and c.size > 0
             if short_end:
-                frozen = [edges[-1] - edges[-2]]
+                short_piece = edges[-1] - edges[-2]
                 edges = edges[:-1]
             if with_tail:
-                edges[-1] -= tail_total
+                edges[-1] -= tail
             for a, b in zip(edges[:-1], edges[1:], strict=True):
                 if self.whole_steps:
                     # whole substeps of the tabulated length h, and the rest: only the
@@ -780,30 +779,24 @@ class _Stepper:
                 length += steps
                 kind += [-1] * n_sub
                 at_cut += [False] * (n_sub - 1) + [b < edges[-1] or short_end]
-            t = edges[-1]
-            for piece in frozen:
-                own.append(j)
-                start.append(t)
-                length.append(piece)
-                kind.append(_TAILS)
-                at_cut.append(False)
-                t += piece
-            if with_tail:  # the tail as one piece: its map comes from _TailTable
+            # the short last piece after a jump, or the tail: one piece of the tail's
+            # kind, whose map comes from _TailTable
+            if short_end or with_tail:
                 own.append(j)
                 start.append(edges[-1])
-                length.append(tail_total)
+                length.append(short_piece if short_end else tail)
                 kind.append(_TAILS)
                 at_cut.append(False)
         own, kind = np.asarray(own), np.asarray(kind)
         start, length = np.asarray(start), np.asarray(length)
         cf4 = kind == -1
         block = kind == _TAILS
-        nodes = np.where(cf4[:, None], np.array([_C1, _C2])[None, :], 0.5)
-        # the tail (and a short last piece after a jump): the stiffness at a quarter and
-        # three quarters gives its centre value and slope
-        nodes[block] = [0.25, 0.75]
+        # the Gauss nodes of a CF4 piece; a quarter and three quarters of a piece of the
+        # tail's kind (the stiffness there gives its centre value and slope)
+        nodes = np.where(cf4[:, None], np.array([_C1, _C2])[None, :],
+                         np.array([0.25, 0.75])[None, :])
         k = schedule.k(start[:, None] + nodes * length[:, None], owner[own][:, None])
-        ka, kb = _kappas(k[:, 0], k[:, 1])  # of the CF4 pieces (unused for the tails)
+        ka, kb = _kappas(k[:, 0], k[:, 1])  # of the CF4 pieces (unused for the tail's kind)
         tau = 0.5 * length
         # CF4 exponentials of the tabulated length (whole substeps) from the table, the
         # others (rests) directly
@@ -811,8 +804,7 @@ class _Stepper:
         done = block.copy()
         if block.any():
             k_in = k[block]
-            tail_total = sum(self.tails)
-            e[block] = self._table(tail_total, k_in, tail=True).maps(
+            e[block] = self._table(tail, k_in, tail=True).maps(
                 length[block], k_in[:, 0], k_in[:, 1])
         tau_t = 0.5 * self.h
         sel = cf4 & (np.abs(tau - tau_t) <= 1e-12 * tau_t)
@@ -1154,7 +1146,6 @@ def input_output_response(
     ltv = aff.ltv
     mesh = ltv.mesh
     k_range = (float(np.min(mesh.stiffness)), float(np.max(mesh.stiffness)))
-    # the stiff rates that set the tails: at the mean of the samples, as the simulator
     box = ltv.gearbox
 
     def stepper_at(speed: float) -> _Stepper:
@@ -1162,6 +1153,7 @@ def input_output_response(
         substep = _max_substep(box, [mesh], speed)
         if ltv.mesh_angle == "pinion":
             substep = min(substep, _PINION_SHARE * _base_substep(box, [mesh], _SUBSTEP_SPEED))
+        # the stiff rates that set the tail: at the mean of the samples, as the simulator
         return _Stepper.build(aff, float(t[1] - t[0]), k_range, float(np.mean(mesh.stiffness)),
                               substep, w, whole_steps=ltv.mesh_angle == "pinion")
 

@@ -20,7 +20,7 @@ solver:
    commutator-free Magnus scheme CF4 (two exponentials per step of at most 10 us, at
    the Gauss-Legendre nodes), cut at the stiffness jumps (tooth entries and exits) and
    ended by short frozen exponentials that let the stiff modes settle on the instant's
-   equilibrium (see :func:`_stiff_tails`). Exponentials are exact for constant
+   equilibrium (see :func:`_stiff_tail`). Exponentials are exact for constant
    stiffness and unconditionally stable with the stiff coupling damping (eigenvalues
    near -1.4e9 1/s). Fixed-length exponentials are interpolated in the stiffness on
    Chebyshev points (an entire function of one scalar), checked to 1e-10.
