@@ -289,7 +289,11 @@ def test_every_acceleration_at_a_high_speed(box):
     state[6:] += 2 * np.pi * fast.input_speed * fast.rigid_body_mode
     u = [fast.motor_torque, fast.resolved_load_torque, 0.0, 0.0]
     loop = gc.input_output_response(fast.ltv(cracked), res.time, u, state)
-    for out in (res, loop):
+    # substeps of 0.225 us (rate x substep = 24 for the 1.1e8 1/s coupling mode) still
+    # end on the stiff tail: with the former threshold of 40 this left 7.9e-6
+    short = gc.simulate(fast, cracked, duration=N / FS, fs=FS, steady_state=False,
+                        initial_state=x0, max_substep=0.225e-6)
+    for out in (res, loop, short):
         _assert_within(out, ref, N)
 
 
