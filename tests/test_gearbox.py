@@ -74,8 +74,10 @@ def test_printed_damping_poles_match_control(box):
     res = gc.modal_analysis(box, K_MESH)
     poles = np.sort_complex(res.poles[1:].ravel())
     ref = ct.poles(box.statespace(K_MESH))
-    # drop the round-off pair (about +-1e-3) of the double zero of the free rotation
-    ref = np.sort_complex(ref[np.abs(ref) > 1e-2])
+    # drop the double zero of the free rotation: round-off splits it into a real pair
+    # whose size depends on the LAPACK build (+-1e-3 on one, +-0.0101 on another, next
+    # to the slow twist mode's -0.088), so the two smallest go, not those below a bound
+    ref = np.sort_complex(ref[np.argsort(np.abs(ref))[2:]])
     np.testing.assert_allclose(poles, ref, rtol=1e-6)
     # the printed bearing and coupling damping leave several modes overdamped
     assert (res.damping_ratios[1:] > 1).sum() >= 3
