@@ -14,8 +14,9 @@ loop at steady speed). Both are checked against Radau at rtol 1e-10 on that wind
 the accuracy of each is printed beside its time.
 
 gc.input_output_response and gc.simulate are timed as the shortest of ``--repeat`` runs
-(3), LSODA once. Errors are shares of the record's acceleration maximum, as the accuracy
-targets are stated.
+(3), LSODA once; both gearctrl calls include their step check (a window rerun with
+substeps half as long), and the loop is also timed without it. Errors are shares of
+the record's acceleration maximum, as the accuracy targets are stated.
 
 Run: ``python benchmarks/bench_closed_loop.py [--window 0.004] [--rtol 1e-7] [--repeat 3]``.
 """
@@ -91,6 +92,8 @@ def case(name, mesh_angle, ramp, window, rtol, repeat):
     u = inputs(box, t, w1, ramp)
     res, t_gc = timed(lambda: gc.input_output_response(loop, t, u, x0, return_states=True),
                       repeat)
+    _, t_off = timed(lambda: gc.input_output_response(loop, t, u, x0, step_check=False),
+                     repeat)
     _, t_open = timed(lambda: gc.simulate(box, cracked, duration=0.5, fs=FS), repeat)
     # the window: late in the record (the run-up is then at speed), from gc's state
     j0 = t.size - round(window * FS) - 1
@@ -129,7 +132,9 @@ def case(name, mesh_angle, ramp, window, rtol, repeat):
     print(f"  gc.input_output_response      {t_gc:8.3f} s   y1_ddot error {err_gc:.1e}")
     print(f"  LSODA rtol {rtol:g}, analytic jac {lsoda_per_record:8.1f} s   y1_ddot error "
           f"{err_ls:.1e}  (measured {t_lsoda:.2f} s over {window * 1e3:g} ms, scaled)")
-    print(f"  open-loop gc.simulate         {t_open:8.3f} s")
+    print(f"  without its step check        {t_off:8.3f} s   (the check costs "
+          f"{t_gc / t_off:.2f}x)")
+    print(f"  open-loop gc.simulate         {t_open:8.3f} s   (with its step check)")
     print(f"  ratio LSODA / gc              {lsoda_per_record / t_gc:8.0f}x  (target >= 300x)")
     print(f"  ratio gc / open-loop simulate {t_gc / t_open:8.1f}x  (target <= 3x)")
 

@@ -9,7 +9,9 @@ Case: the baseline gearbox with a pinion root crack at half the centre-line dept
   Jacobian passed through ``solve_ivp_kwargs``; its default RK45 would need ~2e-9 s steps
   for the stiff coupling damping). It is timed over a shorter span and scaled.
 
-It also times a batch of 64 crack depths and reports peak memory (tracemalloc) for two
+Both are also timed without the step check (``step_check=False``), which reruns a
+window of 1.5 mesh periods with substeps half as long, so its cost is printed as a
+ratio. It also times a batch of 64 crack depths and reports peak memory (tracemalloc) for two
 record lengths, to show the working memory is one period of transition maps, not the
 record. Run: ``python benchmarks/bench_simulate.py`` (about two minutes on 2 cores, most
 of it in LSODA), or with ``--quick`` to time LSODA over 0.05 s and scale.
@@ -144,9 +146,14 @@ def main() -> None:
 
     simulate(box, mesh, duration=0.01)  # warm-up (imports, caches)
     t_sim, t_sim_med, res = best_of(lambda: simulate(box, mesh, duration=DURATION), 15)
+    t_off, t_off_med, _ = best_of(
+        lambda: simulate(box, mesh, duration=DURATION, step_check=False), 15)
     print(
         f"simulate                       : {t_sim * 1e3:8.1f} ms (best of 15, median "
-        f"{t_sim_med * 1e3:.1f} ms)"
+        f"{t_sim_med * 1e3:.1f} ms)\n"
+        f"    {res.message}\n"
+        f"    without the step check     : {t_off * 1e3:8.1f} ms (median "
+        f"{t_off_med * 1e3:.1f} ms): the check costs {t_sim / t_off:.2f}x"
     )
 
     # accuracy of simulate against a tight stiff reference on a window
@@ -222,9 +229,15 @@ def main() -> None:
         lambda: simulate_batch(box, meshes, duration=DURATION, outputs=sel), 3
     )
     print(f"batch of 64 crack depths (0 .. 1.2 x centre-line depth), outputs {sel}:")
+    t_bo, t_bo_med, _ = best_of(
+        lambda: simulate_batch(box, meshes, duration=DURATION, outputs=sel,
+                               step_check=False), 3
+    )
     print(
         f"    {t_b:.3f} s  = {t_b / 64 * 1e3:.2f} ms per case (target <= 10 ms; best of 3, "
-        f"median {t_b_med / 64 * 1e3:.2f} ms)"
+        f"median {t_b_med / 64 * 1e3:.2f} ms)\n"
+        f"    without the step check: {t_bo / 64 * 1e3:.2f} ms per case (median "
+        f"{t_bo_med / 64 * 1e3:.2f} ms): the check costs {t_b / t_bo:.2f}x"
     )
     t_all, _, _ = best_of(lambda: simulate_batch(box, meshes, duration=DURATION), 1)
     print(
@@ -257,7 +270,7 @@ def main() -> None:
                 return_states=False,
             )
             tracemalloc.start()
-            _, y, _, _ = ltv._run(box, [mesh], **kwargs)
+            _, y, _, _, _ = ltv._run(box, [mesh], **kwargs)
             peak = tracemalloc.get_traced_memory()[1]
             tracemalloc.stop()
             print(

@@ -100,10 +100,13 @@ def test_a_gear_fault_of_size_zero_is_healthy(healthy):
 
 def test_batch_of_one_revolution_and_hunting_period_curves(healthy, gear_crack):
     kp = mesh_stiffness(PAIR, crack=Crack(2e-3))
+    # the batch's machinery at the same substeps: without the step check, which may
+    # shorten the batch's substeps for its deepest crack and not those of a curve alone
     batch = gc.simulate_batch(BOX, [kp, gear_crack], revolutions=3, outputs="delta",
-                              steady_state=False)
+                              steady_state=False, step_check=False)
     for i, mesh in enumerate([kp, gear_crack]):
-        alone = gc.simulate(BOX, mesh, revolutions=3, outputs="delta", steady_state=False)
+        alone = gc.simulate(BOX, mesh, revolutions=3, outputs="delta", steady_state=False,
+                            step_check=False)
         assert rel(batch.outputs[i], alone.outputs) < 1e-10
 
 

@@ -6,6 +6,8 @@
 - :mod:`gearctrl.simulation.simulator`: :func:`simulate`, :func:`simulate_batch`,
   :func:`monodromy`, :func:`steady_revolution` and :func:`steady_revolutions`;
 - :mod:`gearctrl.simulation.sampling`: the one rule for samples per revolution;
+- :mod:`gearctrl.simulation.step_check`: the check of every record's step length
+  (:class:`StepAccuracyWarning`, :data:`STEP_TOLERANCE`);
 - ``gearctrl.simulation._engine`` (private): the CF4 transition maps, shared with
   :mod:`gearctrl.stability`.
 
@@ -29,6 +31,7 @@ from .simulator import (
     steady_revolution,
     steady_revolutions,
 )
+from .step_check import STEP_TOLERANCE, StepAccuracyWarning
 
 __all__ = [
     "GearboxLTV",
@@ -43,4 +46,6 @@ __all__ = [
     "check_points_per_revolution",
     "MIN_SAMPLES_PER_MESH_PERIOD",
     "ParametricInstabilityWarning",
+    "StepAccuracyWarning",
+    "STEP_TOLERANCE",
 ]

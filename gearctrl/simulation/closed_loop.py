@@ -86,6 +86,16 @@ from ._engine import (
 )
 from ._engine import _expm_balanced as _expm
 from .ltv import GearboxLTV
+from .step_check import (
+    CHECK_MESH_PERIODS,
+    MAX_REFINEMENTS,
+    STEP_TOLERANCE,
+    acceleration_floor,
+    check_max_substep,
+    report,
+    shorter_substep,
+    step_error,
+)
 
 __all__ = ["input_output_response"]
 
@@ -657,6 +667,14 @@ class _Stepper:
                                 self.max_substep)
         return replace(self, dt=dt, substeps=m, h=h, tail=tail, tables={})
 
+    def halved(self) -> _Stepper:
+        """The same loop and intervals with substeps half as long (the step check)."""
+        n_z = self.n_z
+        longest = 0.5 * self.dt / self.substeps  # half the substep of an uncut interval
+        m, h, tail = _substeps(self.a0[:n_z, :n_z] + self.k_ref * self.a1[:n_z, :n_z],
+                               self.dt, longest)
+        return replace(self, substeps=m, h=h, tail=tail, max_substep=longest, tables={})
+
     def cost(self) -> int:
         """Exponentials of one unsplit interval (each also one product; the tail is one
         interpolated map)."""
@@ -1069,6 +1087,47 @@ def _pinion_schedule(aff: _Affine, t: np.ndarray, w: np.ndarray, z: np.ndarray,
     return _Pinion(aff, t, w, z, cuts)
 
 
+def _accelerations(aff: _Affine, z: np.ndarray, w: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """The gearbox's six accelerations (6, n) [m/s^2, rad/s^2] from the loop's states
+    ``z`` (n, n_z), inputs ``w`` (n_in, n) and stiffness ``k`` (n,) [N/m].
+
+    The rows of ``z' = (a0 + k a1) z + b w`` for the gearbox's ``[rho', p']`` give
+    ``[rho'', p'']``, and ``q'' = [r T] [rho'', p'']``, whatever drives the gearbox.
+    """
+    rows = np.r_[aff.vib[1][0] - 1, aff.vib[1]]  # rho' and p'
+    dot = z @ aff.a0[rows].T + k[:, None] * (z @ aff.a1[rows].T) + w.T @ aff.b[rows].T
+    offset = rows[0] - 6  # the gearbox's first state [rho, p, rho', p'] in z
+    shape = aff.to_state[offset : offset + 6, offset : offset + 6]
+    return shape @ dot.T
+
+
+def _window_error(aff: _Affine, stepper: _Stepper, t: np.ndarray, w: np.ndarray,
+                  z: np.ndarray, k: np.ndarray, schedule: object) -> float:
+    """The step check's estimate for a loop's record (:mod:`.step_check`).
+
+    The window spans ``CHECK_MESH_PERIODS`` mesh periods at the pinion's speed there,
+    from half a mesh period before the sample of the largest acceleration (each as a
+    share of its maximum), and is stepped again from the record's state with
+    substeps half as long under the same stiffness schedule (the last pass's angle).
+    """
+    acc = _accelerations(aff, z, w, k)
+    box = aff.ltv.gearbox
+    scale = np.maximum(np.abs(acc).max(axis=1), acceleration_floor(box))
+    peak = int(np.argmax((np.abs(acc) / scale[:, None]).max(axis=0)))
+    turns = abs(float(z[peak] @ aff.theta1_dot)) / (2 * math.pi)  # [Hz] the pinion's speed
+    speed = turns if turns > 0.0 else box.input_speed
+    per_mesh = 1.0 / (speed * box.pair.n_pinion * stepper.dt)  # samples per mesh period
+    j0 = max(0, peak - math.ceil(0.5 * per_mesh))
+    j1 = min(t.size - 1, j0 + math.ceil(CHECK_MESH_PERIODS * per_mesh))
+    if j1 == j0:
+        return 0.0
+    part = slice(j0, j1 + 1)
+    fine = stepper.halved()
+    z_fine, _ = _propagate(fine, t[part], w[:, part], z[j0], schedule, None)
+    k_fine = k[part] if isinstance(schedule, _Nominal) else aff.ltv.mesh(z_fine @ aff.theta1)
+    return step_error(acc[:, part], _accelerations(aff, z_fine, w[:, part], k_fine), scale)
+
+
 def input_output_response(
     sys: object,
     timepts: object,
@@ -1077,6 +1136,8 @@ def input_output_response(
     *,
     return_states: bool = False,
     squeeze: bool | None = None,
+    max_substep: float | None = None,
+    step_check: bool = True,
 ) -> ct.TimeResponseData:
     """Time response of a gearbox loop, exact and without an ODE solver.
 
@@ -1104,12 +1165,24 @@ def input_output_response(
         Whether ``response.states`` is returned when the result is unpacked.
     squeeze : bool, optional
         python-control's squeeze rule for the outputs.
+    max_substep : float, optional
+        [s] A tighter bound on the CF4 substep than the default rule (as in
+        :func:`gearctrl.simulate`). Only ever shortens the substeps.
+    step_check : bool, default True
+        Check the step length as :func:`gearctrl.simulate` does
+        (:mod:`gearctrl.simulation.step_check`): 1.5 mesh periods from half a mesh
+        period before the gearbox's largest acceleration are simulated again with
+        substeps half as long, from the record's state there; if the six
+        accelerations change by more than 1e-6 of their maximum, the record is
+        simulated again with shorter substeps (at most twice), and a
+        ``StepAccuracyWarning`` says if the target is still missed.
 
     Returns
     -------
     control.TimeResponseData
-        Time, outputs, states and inputs with the system's signal names. With
-        ``mesh_angle="pinion"``, ``message`` says how many angle passes were made.
+        Time, outputs, states and inputs with the system's signal names. ``message``
+        says what the step check found and, with ``mesh_angle="pinion"``, how many
+        angle passes were made.
 
     Raises
     ------
@@ -1148,29 +1221,31 @@ def input_output_response(
     k_range = (float(np.min(mesh.stiffness)), float(np.max(mesh.stiffness)))
     box = ltv.gearbox
 
-    def stepper_at(speed: float) -> _Stepper:
-        """The stepper whose substeps suit a pinion turning at up to ``speed`` [Hz]."""
+    def stepper_at(speed: float, limit: float) -> _Stepper:
+        """The stepper whose substeps suit a pinion turning at up to ``speed`` [Hz],
+        and are at most ``limit`` [s]."""
         substep = _max_substep(box, [mesh], speed)
         if ltv.mesh_angle == "pinion":
             substep = min(substep, _PINION_SHARE * _base_substep(box, [mesh], _SUBSTEP_SPEED))
         # the stiff rates that set the tail: at the mean of the samples, as the simulator
         return _Stepper.build(aff, float(t[1] - t[0]), k_range, float(np.mean(mesh.stiffness)),
-                              substep, w, whole_steps=ltv.mesh_angle == "pinion")
+                              min(substep, limit), w, whole_steps=ltv.mesh_angle == "pinion")
 
-    stepper = stepper_at(box.input_speed)
-    message = "exact CF4 discretisation"
-    if ltv.mesh_angle == "nominal":
-        schedule = _Nominal(ltv)
-        z, _ = _propagate(stepper, t, w, z0, schedule, _grid_period(ltv, t, t.size - 1))
-        k_out = schedule.k(t, None)
-    else:
+    def run(limit: float) -> tuple[np.ndarray, np.ndarray, _Stepper, object, str]:
+        """States, stiffness at the samples, the stepper, the stiffness schedule and
+        the message, with substeps of at most ``limit`` [s]."""
+        stepper = stepper_at(box.input_speed, limit)
+        if ltv.mesh_angle == "nominal":
+            schedule = _Nominal(ltv)
+            z, _ = _propagate(stepper, t, w, z0, schedule, _grid_period(ltv, t, t.size - 1))
+            return z, schedule.k(t, None), stepper, schedule, "exact CF4 discretisation"
         # the mean-stiffness pass: one map serves every interval (period 1)
         z, cuts = _propagate(stepper, t, w, z0, _Constant(mesh.mean), (1, 1))
         # the substeps suit the fastest the pinion turns in the record (the later passes
         # change the speed by the vibration only)
         top = float(np.max(np.abs(z @ aff.theta1_dot))) / (2 * math.pi)  # [Hz]
         if top > box.input_speed:
-            stepper = stepper_at(top)
+            stepper = stepper_at(top, limit)
         changes = [math.inf]  # of the pinion angle [rad], pass by pass
         while changes[-1] > _ANGLE_TOL:
             if len(changes) > _MAX_ITER:
@@ -1185,7 +1260,26 @@ def input_output_response(
         changes = changes[1:]
         message = (f"pinion angle converged in {len(changes)} passes after the mean-stiffness "
                    f"pass (changes {', '.join(f'{c:.2g}' for c in changes)} rad)")
-        k_out = mesh(z @ aff.theta1)
+        return z, mesh(z @ aff.theta1), stepper, schedule, message
+
+    if not isinstance(step_check, bool | np.bool_):
+        raise TypeError(f"step_check must be True or False, got {step_check!r}")
+    limit = math.inf if max_substep is None else check_max_substep(max_substep)
+    z, k_out, stepper, schedule, message = run(limit)
+    if step_check:
+        error = _window_error(aff, stepper, t, w, z, k_out, schedule)
+        first = None
+        for _ in range(MAX_REFINEMENTS):
+            if error <= STEP_TOLERANCE:
+                break
+            first = first or (error, stepper.dt / stepper.substeps)
+            limit = shorter_substep(stepper.dt / stepper.substeps, error)
+            z, k_out, stepper, schedule, message = run(limit)
+            error = _window_error(aff, stepper, t, w, z, k_out, schedule)
+        check = report(error, stepper.dt / stepper.substeps, first)
+    else:
+        check = report(None, stepper.dt / stepper.substeps, None)
+    message = f"{message}; {check}"
     y = z @ aff.c0.T + (k_out[:, None] * (z @ aff.c1.T)) + w.T @ aff.d.T
     x = z @ aff.to_state.T
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(x))):

@@ -44,6 +44,16 @@ from ._engine import (
     _steady_state,
     _stiffness_at,
 )
+from .step_check import (
+    CHECK_MESH_PERIODS,
+    MAX_REFINEMENTS,
+    STEP_TOLERANCE,
+    acceleration_floor,
+    check_max_substep,
+    report,
+    shorter_substep,
+    step_error,
+)
 
 __all__ = [
     "ParametricInstabilityWarning",
@@ -63,6 +73,9 @@ _MAX_PERIOD_MAPS = 2**15
 
 _CHUNK = 2**14
 """Samples per chunk when the sample grid does not repeat within the record."""
+
+_ACCELERATIONS = tuple(name for name in OUTPUT_NAMES if name.endswith("_ddot"))
+"""The outputs the step check compares (the accuracy target is stated on them)."""
 
 
 # =====================================================================================
@@ -148,15 +161,10 @@ def _coarse_intervals(gearbox: Gearbox, meshes: Sequence[MeshStiffness]) -> int:
     return max(1, math.ceil(1.0 / (speed * _COARSE_SUBSTEPS * substep) - 1e-9))
 
 
-def _check_max_substep(value: object) -> float:
-    """[s] A user's bound on the CF4 substep: positive, and in seconds."""
-    value = check_positive("max_substep", value)
-    if value > 1e-3:
-        raise ValueError(
-            f"max_substep is in seconds and bounds the CF4 substep (5 us by default); got "
-            f"{value:g} s. Did you mean {value:g} us, i.e. max_substep={value * 1e-6:g}?"
-        )
-    return value
+def _substep_of(interval: float, longest: float) -> float:
+    """[s] The CF4 substep of an ``interval`` [s] cut into the fewest equal substeps of
+    at most ``longest`` [s] (as :func:`_interval_grid` cuts it)."""
+    return interval / max(1, math.ceil(interval / longest - 1e-9))
 
 
 def _check_balanced(gearbox: Gearbox) -> None:
@@ -184,13 +192,25 @@ def _initial_vibration(model: _Reduced, gearbox: Gearbox, x0: object) -> np.ndar
 
 
 def _run(*args: object, **kwargs: object) -> tuple:
-    """:func:`_run_checked` without numpy's overflow warnings of a diverging transient.
+    """:func:`_run_checked`, rerun with shorter substeps while the step check misses the
+    tolerance, without numpy's overflow warnings of a diverging transient.
 
     A parametrically unstable transient overflows in the map products; the growth check
     at the end names the cause (and the multiplier) instead of a page of RuntimeWarnings.
+    The last element is the step check's report: its estimate (None without the
+    check), the longest substep used [s], and the first run's estimate and substep
+    when the record was rerun (else None).
     """
     with np.errstate(over="ignore", invalid="ignore"):
-        return _run_checked(*args, **kwargs)
+        *out, (error, substep) = _run_checked(*args, **kwargs)
+        first = None
+        for _ in range(MAX_REFINEMENTS):
+            if error is None or error <= STEP_TOLERANCE:
+                break
+            first = first or (error, substep)
+            *out, (error, substep) = _run_checked(
+                *args, **{**kwargs, "max_substep": shorter_substep(substep, error)})
+    return (*out, (error, substep, first))
 
 
 def _run_checked(
@@ -205,8 +225,11 @@ def _run_checked(
     initial_state: object,
     return_states: object,
     max_substep: object = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, list[str]]:
-    """Shared core: time (n,), outputs (C, n_out, n), states (C, 12, n) or None."""
+    step_check: object = True,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None, list[str], tuple]:
+    """Shared core: time (n,), outputs (C, n_out, n), states (C, 12, n) or None, and
+    the step check: its estimate (``step_check.step_error``; None without the check)
+    and the longest substep [s]."""
     if not isinstance(gearbox, Gearbox):
         raise TypeError(f"gearbox must be a Gearbox, got {type(gearbox).__name__}")
     for mesh in meshes:
@@ -218,6 +241,8 @@ def _run_checked(
         raise TypeError(f"steady_state must be True or False, got {steady_state!r}")
     if not isinstance(return_states, bool | np.bool_):
         raise TypeError(f"return_states must be True or False, got {return_states!r}")
+    if not isinstance(step_check, bool | np.bool_):
+        raise TypeError(f"step_check must be True or False, got {step_check!r}")
     if steady_state and initial_state is not None:
         raise ValueError(
             "initial_state applies to transients only; pass steady_state=False with it"
@@ -250,17 +275,18 @@ def _run_checked(
     # [s] shorter for curves rough at their samples, and a fixed angle above 30 Hz
     substep = _max_substep(gearbox, meshes, speed)
     if max_substep is not None:
-        substep = min(substep, _check_max_substep(max_substep))
+        substep = min(substep, check_max_substep(max_substep))
     # The stiff rates barely depend on k, so the mean stiffness of the first curve serves
     # to place the stiff tail of every curve.
     k_ref = float(np.mean(meshes[0].stiffness))
 
-    def grid(starts: np.ndarray, step: float) -> _Grid:
-        """Intervals [starts, starts + step] [periods] with their substeps and tail."""
-        return _interval_grid(model, cycle, breaks, k_ref, starts, step, jumps, substep)
+    def grid(starts: np.ndarray, step: float, longest: float = substep) -> _Grid:
+        """Intervals [starts, starts + step] [periods] with their substeps (at most
+        ``longest`` [s]) and tail."""
+        return _interval_grid(model, cycle, breaks, k_ref, starts, step, jumps, longest)
 
-    def maps(g: _Grid) -> _Blocks:
-        return _Blocks(_grid_maps(dev_model, meshes, g, cycle, n_rev_period))
+    def maps(g: _Grid, curves: Sequence[MeshStiffness] = meshes) -> _Blocks:
+        return _Blocks(_grid_maps(dev_model, curves, g, cycle, n_rev_period))
 
     rows = np.array([OUTPUT_NAMES.index(name) for name in names])
     out_z, out_kv, out_c = model.out_z[rows], model.out_kv[rows], model.out_const[rows]
@@ -275,6 +301,32 @@ def _run_checked(
         y = zz @ out_z.T + (k * (zz @ model.v))[..., None] * out_kv + out_c
         x = (zz @ model.state_map.T).transpose(0, 2, 1) if return_states else None
         return y.transpose(0, 2, 1), x
+
+    acc_rows = np.array([OUTPUT_NAMES.index(name) for name in _ACCELERATIONS])
+
+    def accelerations(z: np.ndarray, u: np.ndarray,
+                      curves: Sequence[MeshStiffness] = meshes) -> np.ndarray:
+        """The six accelerations (C, 6, m) from the deviations z (C, m, 11) at u (m,)."""
+        k = _stiffness_at(curves, u, n_rev_period)
+        zz = z[..., :-1] + z_static
+        y = (zz @ model.out_z[acc_rows].T
+             + (k * (zz @ model.v))[..., None] * model.out_kv[acc_rows]
+             + model.out_const[acc_rows])
+        return y.transpose(0, 2, 1)
+
+    def window(w0: np.ndarray, u0: float, n_int: int, step: float, longest: float,
+               curves: Sequence[MeshStiffness] = meshes) -> np.ndarray:
+        """Accelerations (C, 6, n_int) at the starts of ``n_int`` intervals of ``step``
+        [periods] from the states ``w0`` (C, 11) at ``u0``, with substeps of at most
+        ``longest`` [s], for the ``curves`` (C of them)."""
+        u = np.mod(u0 + np.arange(n_int) * step, 1.0)
+        z = maps(grid(u, step, longest), curves).fill(w0[..., None])[..., 0]
+        return accelerations(z, u, curves)
+
+    # intervals of the check's window: CHECK_MESH_PERIODS mesh periods
+    mesh_periods = gearbox.pair.n_pinion * n_rev_period  # per period of the curves
+    floor = acceleration_floor(gearbox)  # accelerations below it count as at rest
+    error = None
 
     # Exact rational arithmetic: fs R / speed = P / Q in lowest terms means the sample
     # phases within a period (R revolutions) repeat after P samples, i.e. Q periods.
@@ -304,6 +356,23 @@ def _run_checked(
         blocks = maps(grid(np.arange(period) / period, 1.0 / period))
         w = blocks.fill(_steady_state(blocks.total())[..., None])[..., 0]  # (C, P, 11)
         del blocks
+        if step_check:
+            # the window: from half a mesh period before the largest acceleration (the
+            # cracked tooth's entry), against the period's acceleration maxima; of a
+            # batch, the case with the largest accelerations (the deepest crack, whose
+            # curve differs most from the others')
+            phases = np.arange(period) / period
+            acc = accelerations(w, phases)  # (C, 6, P)
+            peaks = np.maximum(np.abs(acc).max(axis=-1), floor)  # (C, 6)
+            c = int(np.argmax((peaks / peaks.max(axis=0)).sum(axis=1)))
+            peak = int(np.argmax((np.abs(acc[c]) / peaks[c][:, None]).max(axis=0)))
+            n_int = math.ceil(CHECK_MESH_PERIODS * period / mesh_periods)
+            i0 = (peak - math.ceil(0.5 * period / mesh_periods)) % period
+            rows = (i0 + np.arange(n_int)) % period
+            used = _substep_of(1.0 / (period * cycle), substep)
+            fine = window(w[c : c + 1, i0], i0 / period, n_int, 1.0 / period, 0.5 * used,
+                          [meshes[c]])
+            error = step_error(acc[c : c + 1][..., rows], fine, peaks[c : c + 1])
         n_eval = min(n, period)
         # Sample k sits at phase (k Q mod P) / P of a period; the steady state repeats
         # every period, so every sample reads the state at its phase.
@@ -357,6 +426,7 @@ def _run_checked(
             # The periodic start is the fixed point of the period's map; a grid of about one
             # interval per sample gives that map to the accuracy of the steps, like any other.
             w_start = _steady_state(maps(rev_grid).total())
+            w_first = w_start.copy()  # the check's window starts there (below)
         else:
             w_start = np.broadcast_to(z_init, (n_case, _N_AUG)).copy()
             rev_grid = grid(np.arange(n_rev) / n_rev, 1.0 / n_rev)
@@ -375,12 +445,25 @@ def _run_checked(
                 x_all[..., lo:hi] = x
             # The chunk's product map carries the state to the start of the next chunk.
             w_start = (blocks.total() @ w_start[..., None])[..., 0]
+    if step_check and error is None:
+        # a transient, or a steady state too long a period to keep: the window is the
+        # record's start, against its own acceleration maxima; of a batch, the case
+        # whose curve varies most (the deepest crack)
+        c = int(np.argmax([np.ptp(m.stiffness) for m in meshes]))
+        start = (w_first if steady_state else np.broadcast_to(z_init, (n_case, _N_AUG)))
+        start = start[c : c + 1]
+        n_int = math.ceil(CHECK_MESH_PERIODS * float(ratio) / mesh_periods)
+        coarse = window(start, 0.0, n_int, step, substep, [meshes[c]])
+        used = _substep_of(step / cycle, substep)
+        scale = np.maximum(np.abs(coarse).max(axis=-1), floor)
+        error = step_error(coarse, window(start, 0.0, n_int, step, 0.5 * used,
+                                           [meshes[c]]), scale)
     # A steady state needs no growth check: _steady_state refuses unstable speeds itself.
     if not steady_state:
         _check_growth(growth, finite=bool(np.all(np.isfinite(y_all))), speed=speed)
     if not np.all(np.isfinite(y_all)):
         raise ValueError("the simulated response is not finite")
-    return np.arange(n) / fs, y_all, x_all, names
+    return np.arange(n) / fs, y_all, x_all, names, (error, used if step_check else substep)
 
 
 class ParametricInstabilityWarning(GearctrlWarning):
@@ -443,6 +526,7 @@ def simulate(
     return_states: bool = True,
     squeeze: bool | None = None,
     max_substep: float | None = None,
+    step_check: bool = True,
 ) -> ct.TimeResponseData:
     """Vibration of the gearbox at constant input speed under a time-varying mesh stiffness.
 
@@ -490,8 +574,16 @@ def simulate(
     max_substep : float, optional
         [s] A tighter bound on the CF4 substep than the default rule (5 us on the
         baseline, shorter at speeds above 30 Hz and for a mesh mode above 6.6 kHz; see
-        docs/simulation.md). Only ever shortens the substeps: halve it and compare the
-        two records to check the convergence of a design unlike the baseline.
+        docs/simulation.md). Only ever shortens the substeps.
+    step_check : bool, default True
+        Check the step length: a window of 1.5 mesh periods (from half a mesh period
+        before the largest acceleration of a steady state, else from the record's
+        start) is simulated again with substeps half as long. If the six
+        accelerations change by more than ``STEP_TOLERANCE`` (1e-6) of their maximum,
+        the record is simulated again with shorter substeps, at most twice, and a
+        ``StepAccuracyWarning`` says if the target is still missed
+        (:mod:`gearctrl.simulation.step_check`). Costs about a fifth of a
+        steady-state record; False skips it (and any rerun).
 
     Returns
     -------
@@ -501,7 +593,9 @@ def simulate(
         (12, n) labelled :data:`gearctrl.STATE_NAMES` (vibration states, if
         ``return_states``, else (0, n)), ``inputs`` (4, n) the constant inputs
         ``M1, M2, F1, F2``.
-        SI units: m, rad, m/s, rad/s, m/s^2, rad/s^2.
+        SI units: m, rad, m/s, rad/s, m/s^2, rad/s^2. ``step_error`` is the step
+        check's estimate (a share of the acceleration maximum; None with
+        ``step_check=False``), and ``message`` says what the check found and did.
 
     Raises
     ------
@@ -532,8 +626,20 @@ def simulate(
     >>> force = mesh.at_time(res.time, box.input_speed) * delta  # [N] elastic mesh force
     >>> round(float(force.mean())), round(box.static_mesh_force)  # carries M1 / R_b1
     (420, 420)
+    >>> print(res.message)  # doctest: +NORMALIZE_WHITESPACE
+    step check: half the substeps change the accelerations by 6.7e-07 of their maximum
+    (target 1e-06)
+
+    A transient from rest (the torques applied to the undeflected gearbox) is harder
+    on the steps than the steady state; the step check finds the default substeps
+    too long and shortens them:
+
+    >>> res = simulate(box, mesh, duration=0.004, outputs="y1_ddot", steady_state=False)
+    >>> print(res.message)  # doctest: +NORMALIZE_WHITESPACE
+    step check: half the substeps change the accelerations by 6.3e-07 of their maximum
+    (target 1e-06) after shortening the substeps to 3.33 us (the step rule's 5 us left 1.9e-06)
     """
-    _, y, x, names = _run(
+    _, y, x, names, check = _run(
         gearbox,
         [mesh],
         duration=duration,
@@ -544,11 +650,13 @@ def simulate(
         initial_state=initial_state,
         return_states=return_states,
         max_substep=max_substep,
+        step_check=step_check,
     )
+    message = report(*check)
     n = y.shape[-1]
     time = np.arange(n) / float(fs)
     inputs = np.repeat(_operating_inputs(gearbox)[:, None], n, axis=1)
-    return ct.TimeResponseData(
+    res = ct.TimeResponseData(
         time,
         y[0],
         np.empty((0, n)) if x is None else x[0],
@@ -559,7 +667,10 @@ def simulate(
         title="gearctrl.simulate",
         sysname="gearbox",
         squeeze=_squeeze(squeeze, names),
+        message=message,
     )
+    res.step_error = check[0]
+    return res
 
 
 def _squeeze(squeeze: object, names: Sequence[str]) -> bool | None:
@@ -601,6 +712,7 @@ def simulate_batch(
     return_states: bool = False,
     squeeze: bool | None = None,
     max_substep: float | None = None,
+    step_check: bool = True,
 ) -> ct.TimeResponseData:
     """:func:`simulate` for several mesh stiffness curves at once (e.g. a crack sweep).
 
@@ -640,8 +752,11 @@ def simulate_batch(
     max_substep : float, optional
         [s] A tighter bound on the CF4 substep than the default rule (5 us on the
         baseline, shorter at speeds above 30 Hz and for a mesh mode above 6.6 kHz; see
-        docs/simulation.md). Only ever shortens the substeps: halve it and compare the
-        two records to check the convergence of a design unlike the baseline.
+        docs/simulation.md). Only ever shortens the substeps.
+    step_check : bool, default True
+        As in :func:`simulate`, on one case: of a steady state the one with the
+        largest accelerations, else the one whose curve varies most (the deepest
+        crack). Its decision to shorten the substeps applies to the whole batch.
 
     Returns
     -------
@@ -650,7 +765,10 @@ def simulate_batch(
         n_meshes, n) (without the first axis for one output, see ``squeeze``),
         ``states`` (12, n_meshes, n) if ``return_states`` (else empty,
         (0, n_meshes, n)), ``inputs`` (4, n_meshes, n); ``trace_labels`` name each
-        mesh and its crack depth. Each trace equals :func:`simulate` of that mesh.
+        mesh and its crack depth; ``step_error`` and ``message`` as in
+        :func:`simulate`. Each trace equals :func:`simulate` of that mesh with the
+        same substeps: exactly when neither step check shortened them (the messages
+        say), else to within the step tolerance.
 
     See Also
     --------
@@ -674,7 +792,7 @@ def simulate_batch(
     meshes = list(meshes) if not isinstance(meshes, MeshStiffness) else [meshes]
     if not meshes:
         raise ValueError("meshes must hold at least one MeshStiffness")
-    _, y, x, names = _run(
+    _, y, x, names, check = _run(
         gearbox,
         meshes,
         duration=duration,
@@ -685,11 +803,13 @@ def simulate_batch(
         initial_state=initial_state,
         return_states=return_states,
         max_substep=max_substep,
+        step_check=step_check,
     )
+    message = report(*check)
     n = y.shape[-1]
     time = np.arange(n) / float(fs)
     inputs = np.broadcast_to(_operating_inputs(gearbox)[:, None, None], (4, len(meshes), n))
-    return ct.TimeResponseData(
+    res = ct.TimeResponseData(
         time,
         y.transpose(1, 0, 2),
         np.empty((0, len(meshes), n)) if x is None else x.transpose(1, 0, 2),
@@ -702,7 +822,10 @@ def simulate_batch(
         multi_trace=True,
         trace_labels=[_trace_label(i, m) for i, m in enumerate(meshes)],
         squeeze=_squeeze(squeeze, names),
+        message=message,
     )
+    res.step_error = check[0]
+    return res
 
 
 def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None) -> np.ndarray:

@@ -1,0 +1,117 @@
+"""The step check of simulate, simulate_batch and input_output_response: its estimate
+against the record's own step error (from substeps 16 times shorter), its reruns, and
+its warning."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import gearctrl as gc
+from gearctrl.simulation import StepAccuracyWarning, _engine, closed_loop, simulator
+
+FS = 50e3  # [Hz]
+ACC = [name for name in gc.OUTPUT_NAMES if name.endswith("_ddot")]
+
+
+def _acc(res):
+    return np.array([res.outputs[res.output_labels.index(name)] for name in ACC])
+
+
+def _error(res, ref):
+    """The worst acceleration error as a share of its maximum (the accuracy target)."""
+    a, r = _acc(res), _acc(ref)
+    return float((np.abs(a - r).max(axis=-1) / np.abs(r).max(axis=-1)).max())
+
+
+@pytest.mark.parametrize("kwargs", [
+    dict(revolutions=1),  # a steady state from its start: one interval per sample
+    dict(duration=0.1),  # a steady state on its phase grid (a third of a sample)
+    dict(duration=0.004, steady_state=False),  # a transient from rest
+])
+@pytest.mark.parametrize("longest", [5e-6, 10e-6, 20e-6])
+def test_estimate_tracks_the_records_step_error(box, cracked, monkeypatch, kwargs, longest):
+    """Measured: 0.83 to 1.09 times the record's error at 5 and 20 us (2.6e-7 to
+    2.8e-4 of the acceleration maximum). 5 us is the rule; 20 us is one substep per
+    sample interval."""
+    monkeypatch.setattr(_engine, "_MAX_SUBSTEP", longest)
+    monkeypatch.setattr(simulator, "MAX_REFINEMENTS", 0)  # the estimate alone
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StepAccuracyWarning)  # tested below
+        res = gc.simulate(box, cracked, fs=FS, **kwargs)
+    ref = gc.simulate(box, cracked, fs=FS, max_substep=longest / 16, step_check=False,
+                      **kwargs)
+    true = _error(res, ref)
+    assert 0.5 * true <= res.step_error <= 2.0 * true, (res.step_error, true)
+
+
+def test_transient_from_rest_is_rerun_within_target(box, cracked):
+    """The default substeps (5 us) miss the target on a transient from rest: 2.3e-6
+    of the accelerations' maximum over 4 ms. The check finds it and reruns."""
+    kwargs = dict(duration=0.004, fs=FS, steady_state=False)
+    ref = gc.simulate(box, cracked, max_substep=0.3125e-6, step_check=False, **kwargs)
+    unchecked = gc.simulate(box, cracked, step_check=False, **kwargs)
+    assert unchecked.message == "step check off" and unchecked.step_error is None
+    assert _error(unchecked, ref) > 1.5e-6
+    res = gc.simulate(box, cracked, **kwargs)
+    assert "after shortening the substeps" in res.message
+    assert res.step_error <= 1e-6
+    assert _error(res, ref) <= 1e-6
+
+
+def test_rule_that_stays_too_coarse_warns(box, cracked, monkeypatch):
+    monkeypatch.setattr(_engine, "_MAX_SUBSTEP", 40e-6)
+    monkeypatch.setattr(simulator, "MAX_REFINEMENTS", 0)
+    with pytest.warns(StepAccuracyWarning, match="pass a shorter max_substep"):
+        res = gc.simulate(box, cracked, revolutions=1, fs=FS)
+    assert res.step_error > 1e-6
+
+
+def test_batch_checks_its_deepest_crack(box, cracked):
+    """The batch reruns for its deepest crack as simulate of that curve alone does, so
+    that trace equals it to round-off."""
+    healthy = gc.mesh_stiffness(box.pair)
+    kwargs = dict(duration=0.004, fs=FS, steady_state=False, outputs="y1_ddot")
+    batch = gc.simulate_batch(box, [healthy, cracked], **kwargs)
+    alone = gc.simulate(box, cracked, **kwargs)
+    assert "after shortening" in batch.message and batch.message == alone.message
+    scale = np.abs(alone.outputs).max()
+    assert np.abs(batch.outputs[1] - alone.outputs).max() <= 1e-10 * scale
+
+
+def test_step_check_must_be_a_bool(box, cracked):
+    with pytest.raises(TypeError, match="step_check must be True or False"):
+        gc.simulate(box, cracked, revolutions=1, step_check="yes")
+    sys = box.ltv(cracked)
+    with pytest.raises(TypeError, match="step_check must be True or False"):
+        gc.input_output_response(sys, np.arange(10) / FS, 0.0, step_check=1)
+
+
+def _loop(box, cracked):
+    sys = box.ltv(cracked)
+    steady = gc.simulate(box, cracked, revolutions=1, fs=FS, step_check=False)
+    x0 = steady.states[:, 0].copy()
+    x0[6:] += 2 * np.pi * box.input_speed * box.rigid_body_mode
+    t = np.arange(300) / FS
+    u = [box.motor_torque, box.resolved_load_torque, 0.0, 0.0]
+    return sys, t, u, x0
+
+
+def test_loop_estimate_and_rerun(box, cracked, monkeypatch):
+    """input_output_response checks its record as simulate does: with substeps forced
+    four times longer than the rule the estimate is 0.8 to 1.2 of the record's error,
+    and the rerun meets the target."""
+    sys, t, u, x0 = _loop(box, cracked)
+    ref = gc.input_output_response(sys, t, u, x0, max_substep=0.3125e-6, step_check=False)
+    monkeypatch.setattr(_engine, "_MAX_SUBSTEP", 20e-6)
+    monkeypatch.setattr(closed_loop, "MAX_REFINEMENTS", 0)
+    with pytest.warns(StepAccuracyWarning):
+        coarse = gc.input_output_response(sys, t, u, x0)
+    true = _error(coarse, ref)
+    estimate = float(coarse.message.split("change the accelerations by ")[1].split()[0])
+    print("loop", estimate, true)
+    assert 0.5 * true <= estimate <= 2.0 * true, (estimate, true)
+    monkeypatch.setattr(closed_loop, "MAX_REFINEMENTS", 2)
+    res = gc.input_output_response(sys, t, u, x0)
+    assert "after shortening the substeps" in res.message
+    assert _error(res, ref) <= 1e-6
