@@ -1274,6 +1274,7 @@ def input_output_response(
                 break
             first = first or (error, stepper.dt / stepper.substeps)
             limit = shorter_substep(stepper.dt / stepper.substeps, error)
+            z = k_out = None  # the rejected record goes before its rerun is built
             z, k_out, stepper, schedule, message = run(limit)
             error = _window_error(aff, stepper, t, w, z, k_out, schedule)
         check = report(error, stepper.dt / stepper.substeps, first)

@@ -208,6 +208,7 @@ def _run(*args: object, **kwargs: object) -> tuple:
             if error is None or error <= STEP_TOLERANCE:
                 break
             first = first or (error, substep)
+            out = None  # the rejected record goes before its rerun is built
             *out, (error, substep) = _run_checked(
                 *args, **{**kwargs, "max_substep": shorter_substep(substep, error)})
     return (*out, (error, substep, first))
@@ -582,8 +583,9 @@ def simulate(
         accelerations change by more than ``STEP_TOLERANCE`` (1e-6) of their maximum,
         the record is simulated again with shorter substeps, at most twice, and a
         ``StepAccuracyWarning`` says if the target is still missed
-        (:mod:`gearctrl.simulation.step_check`). Costs about a fifth of a
-        steady-state record; False skips it (and any rerun).
+        (:mod:`gearctrl.simulation.step_check`). It makes a steady-state record 1.2
+        to 1.3 times as long to compute (``benchmarks/bench_simulate.py``); False
+        skips it (and any rerun).
 
     Returns
     -------
