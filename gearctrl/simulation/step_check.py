@@ -4,13 +4,13 @@ The CF4 substeps follow an empirical rule (5 us on the baseline, shorter at high
 speeds and for a faster mesh mode; ``docs/simulation.md``), fitted to a family of
 designs. :func:`gearctrl.simulate`, :func:`gearctrl.simulate_batch` and
 :func:`gearctrl.input_output_response` therefore check every record: a window of
-:data:`CHECK_MESH_PERIODS` mesh periods is simulated again with substeps half as long,
+``CHECK_MESH_PERIODS`` mesh periods is simulated again with substeps half as long,
 and the change of the gearbox's six accelerations, as a share of each one's maximum,
 estimates the record's own step error. For a fourth-order scheme the change is 15/16 of
 that error when the substeps halve exactly (at least 0.9 of it where a piece between
-two stiffness jumps rounds its count up). Above :data:`STEP_TOLERANCE` the record is
-simulated again with shorter substeps, at most :data:`MAX_REFINEMENTS` times, and a
-:class:`StepAccuracyWarning` says if the target is still missed.
+two stiffness jumps rounds its count up). Above ``STEP_TOLERANCE`` the record is
+simulated again with shorter substeps, at most ``MAX_REFINEMENTS`` times, and a
+:class:`~gearctrl.simulation.StepAccuracyWarning` says if the target is still missed.
 
 >>> from gearctrl.simulation.step_check import report, shorter_substep
 >>> print(report(3.1e-7, 5e-6, None))  # doctest: +NORMALIZE_WHITESPACE
@@ -54,7 +54,7 @@ with 5 us): the mesh mode forgets an error within about a mesh period, so a shor
 window sees what the record carries. Half a mesh period saw only 0.7 of it."""
 
 MAX_REFINEMENTS = 2
-"""Reruns with shorter substeps when the check misses :data:`STEP_TOLERANCE`."""
+"""Reruns with shorter substeps when the check misses ``STEP_TOLERANCE``."""
 
 AT_REST = 1e-6
 """An acceleration whose maximum is below this share of what the static loads give
@@ -63,7 +63,7 @@ measured against that floor, not against its own round-off."""
 
 
 class StepAccuracyWarning(GearctrlWarning):
-    """The step check still finds the record less accurate than :data:`STEP_TOLERANCE`.
+    """The step check still finds the record less accurate than ``STEP_TOLERANCE``.
 
     :func:`gearctrl.simulate`, :func:`gearctrl.simulate_batch` and
     :func:`gearctrl.input_output_response` run a window of the record (1.5 mesh
@@ -118,7 +118,7 @@ def check_max_substep(value: object) -> float:
 def acceleration_floor(gearbox: Gearbox) -> np.ndarray:
     """The scale (6,) [m/s^2, rad/s^2] below which an acceleration counts as at rest.
 
-    :data:`AT_REST` of what the static loads alone give each coordinate: the static
+    ``AT_REST`` of what the static loads alone give each coordinate: the static
     mesh force on the pinion's and gear's translations and rotations (``M^-1 g F``),
     the motor and load torques on their inertias. A record at its static deflection
     (a constant stiffness) has accelerations of round-off only, and their changes
