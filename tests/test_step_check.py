@@ -45,6 +45,22 @@ def test_estimate_tracks_the_records_step_error(box, cracked, monkeypatch, kwarg
     assert 0.5 * true <= res.step_error <= 2.0 * true, (res.step_error, true)
 
 
+@pytest.mark.parametrize("harmonic", [2, 4])
+def test_estimate_at_a_mesh_harmonic_resonance(box, cracked, harmonic):
+    """The mesh's harmonic on the mesh mode (5.86 kHz; 154 and 77 Hz here): what the
+    window sees is not an error that builds up elsewhere. Measured 1.06 and 1.16 of
+    the error (0.97 to 1.25 for the first four harmonics, also with a tenth of the
+    mesh damping)."""
+    speed = _engine._mesh_mode_frequency(box, cracked.mean) / (harmonic * box.pair.n_pinion)
+    at = box.replace(input_speed=speed)
+    fs = round(50e3 / (box.pair.n_pinion * speed)) * box.pair.n_pinion * speed
+    res = gc.simulate(at, cracked, revolutions=2, fs=fs)
+    ref = gc.simulate(at, cracked, revolutions=2, fs=fs, step_check=False,
+                      max_substep=_engine._max_substep(at, [cracked], speed) / 16)
+    true = _error(res, ref)
+    assert 0.5 * true <= res.step_error <= 2.0 * true, (res.step_error, true)
+
+
 def test_transient_from_rest_is_rerun_within_target(box, cracked):
     """The default substeps (5 us) miss the target on a transient from rest: 2.3e-6
     of the accelerations' maximum over 4 ms. The check finds it and reruns."""
