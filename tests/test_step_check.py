@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import gearctrl as gc
-from gearctrl.simulation import StepAccuracyWarning, _engine, closed_loop, simulator
+from gearctrl.simulation import StepAccuracyWarning, _engine, step_check
 
 FS = 50e3  # [Hz]
 ACC = [name for name in gc.OUTPUT_NAMES if name.endswith("_ddot")]
@@ -35,7 +35,7 @@ def test_estimate_tracks_the_records_step_error(box, cracked, monkeypatch, kwarg
     2.8e-4 of the acceleration maximum). 5 us is the rule; 20 us is one substep per
     sample interval."""
     monkeypatch.setattr(_engine, "_MAX_SUBSTEP", longest)
-    monkeypatch.setattr(simulator, "MAX_REFINEMENTS", 0)  # the estimate alone
+    monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)  # the estimate alone
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", StepAccuracyWarning)  # tested below
         res = gc.simulate(box, cracked, fs=FS, **kwargs)
@@ -77,7 +77,7 @@ def test_transient_from_rest_is_rerun_within_target(box, cracked):
 
 def test_rule_that_stays_too_coarse_warns(box, cracked, monkeypatch):
     monkeypatch.setattr(_engine, "_MAX_SUBSTEP", 40e-6)
-    monkeypatch.setattr(simulator, "MAX_REFINEMENTS", 0)
+    monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)
     with pytest.warns(StepAccuracyWarning, match="pass a shorter max_substep"):
         res = gc.simulate(box, cracked, revolutions=1, fs=FS)
     assert res.step_error > 1e-6
@@ -120,14 +120,14 @@ def test_loop_estimate_and_rerun(box, cracked, monkeypatch):
     sys, t, u, x0 = _loop(box, cracked)
     ref = gc.input_output_response(sys, t, u, x0, max_substep=0.3125e-6, step_check=False)
     monkeypatch.setattr(_engine, "_MAX_SUBSTEP", 20e-6)
-    monkeypatch.setattr(closed_loop, "MAX_REFINEMENTS", 0)
+    monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)
     with pytest.warns(StepAccuracyWarning):
         coarse = gc.input_output_response(sys, t, u, x0)
     true = _error(coarse, ref)
     estimate = float(coarse.message.split("change the accelerations by ")[1].split()[0])
     print("loop", estimate, true)
     assert 0.5 * true <= estimate <= 2.0 * true, (estimate, true)
-    monkeypatch.setattr(closed_loop, "MAX_REFINEMENTS", 2)
+    monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 2)
     res = gc.input_output_response(sys, t, u, x0)
     assert "after shortening the substeps" in res.message
     assert _error(res, ref) <= 1e-6

@@ -745,6 +745,13 @@ def _max_substep(gearbox: Gearbox, meshes: Sequence[MeshStiffness], speed: float
     return _base_substep(gearbox, meshes, speed) * (0.5 if rough else 1.0)
 
 
+def _substep_count(seconds: float, longest: float) -> int:
+    """The fewest equal CF4 substeps of at most ``longest`` in ``seconds`` (any one
+    unit): the -1e-9 keeps an exact multiple of ``longest`` from gaining a substep
+    through rounding."""
+    return max(1, math.ceil(seconds / longest - 1e-9))
+
+
 def _interval_grid(
     model: _Reduced,
     speed: float,
@@ -765,7 +772,7 @@ def _interval_grid(
     seconds = step / speed
     # the fewest equal CF4 substeps of at most max_substep: fourth order makes the
     # error fall 16-fold per halving, and 10 us is accurate to 1e-8 (docs/simulation.md)
-    m = max(1, math.ceil(seconds / max_substep - 1e-9))
+    m = _substep_count(seconds, max_substep)
     # the state matrix at the mean stiffness, without the forcing column
     a = model.a0[:-1, :-1] + k_ref * model.a1[:-1, :-1]
     tail = _stiff_tail(a, seconds / m, seconds) * speed

@@ -82,18 +82,17 @@ from ._engine import (
     _max_substep,
     _repeated_breaks,
     _stiff_tail,
+    _substep_count,
     _TailTable,
 )
 from ._engine import _expm_balanced as _expm
 from .ltv import GearboxLTV
 from .step_check import (
     CHECK_MESH_PERIODS,
-    MAX_REFINEMENTS,
-    STEP_TOLERANCE,
     acceleration_floor,
     check_max_substep,
+    refined,
     report,
-    shorter_substep,
     step_error,
 )
 
@@ -574,7 +573,7 @@ class _Constant:
 def _substeps(a: np.ndarray, dt: float, max_substep: float) -> tuple[int, float, float]:
     """CF4 substeps of an interval ``dt`` [s]: their count, length and the stiff tail's
     length (0 without one)."""
-    m = max(1, math.ceil(dt / max_substep - 1e-9))
+    m = _substep_count(dt, max_substep)
     tail = _stiff_tail(a, dt / m, dt)
     return m, (dt - tail) / m, tail
 
@@ -659,21 +658,27 @@ class _Stepper:
         return cls(a0, a1, n_z, active, ramp, dt, m, h, tail, k_range, max_substep, k_ref,
                    shift=shift, whole_steps=whole_steps)
 
+    def _resized(self, dt: float, longest: float) -> _Stepper:
+        """The same loop over intervals of ``dt`` [s] in substeps of at most
+        ``longest`` [s]."""
+        n_z = self.n_z
+        m, h, tail = _substeps(self.a0[:n_z, :n_z] + self.k_ref * self.a1[:n_z, :n_z], dt,
+                               longest)
+        return replace(self, dt=dt, substeps=m, h=h, tail=tail, max_substep=longest,
+                       tables={})
+
     def divided(self, parts: int) -> _Stepper:
         """The same loop stepped over intervals ``parts`` times shorter."""
-        n_z = self.n_z
-        dt = self.dt / parts
-        m, h, tail = _substeps(self.a0[:n_z, :n_z] + self.k_ref * self.a1[:n_z, :n_z], dt,
-                                self.max_substep)
-        return replace(self, dt=dt, substeps=m, h=h, tail=tail, tables={})
+        return self._resized(self.dt / parts, self.max_substep)
+
+    @property
+    def substep(self) -> float:
+        """[s] The CF4 substep of an uncut interval (its tail included)."""
+        return self.dt / self.substeps
 
     def halved(self) -> _Stepper:
         """The same loop and intervals with substeps half as long (the step check)."""
-        n_z = self.n_z
-        longest = 0.5 * self.dt / self.substeps  # half the substep of an uncut interval
-        m, h, tail = _substeps(self.a0[:n_z, :n_z] + self.k_ref * self.a1[:n_z, :n_z],
-                               self.dt, longest)
-        return replace(self, substeps=m, h=h, tail=tail, max_substep=longest, tables={})
+        return self._resized(self.dt, 0.5 * self.substep)
 
     def cost(self) -> int:
         """Exponentials of one unsplit interval (each also one product; the tail is one
@@ -789,7 +794,7 @@ class _Stepper:
                     steps = steps or [b - a]  # a piece shorter than round-off of h
                 else:
                     # equal substeps, as the open-loop simulator cuts its pieces
-                    n_eq = max(1, math.ceil((b - a) / self.max_substep - 1e-9))
+                    n_eq = _substep_count(b - a, self.max_substep)
                     steps = [(b - a) / n_eq] * n_eq
                 n_sub = len(steps)
                 own += [j] * n_sub
@@ -1262,25 +1267,17 @@ def input_output_response(
                    f"pass (changes {', '.join(f'{c:.2g}' for c in changes)} rad)")
         return z, mesh(z @ aff.theta1), stepper, schedule, message
 
+    def checked(limit: float | None) -> tuple[tuple, float | None, float]:
+        """:func:`run` (at most ``limit`` [s], None for the rule) with its step check."""
+        z, k_out, stepper, schedule, message = out = run(math.inf if limit is None else limit)
+        error = _window_error(aff, stepper, t, w, z, k_out, schedule) if step_check else None
+        return out, error, stepper.substep
+
     if not isinstance(step_check, bool | np.bool_):
         raise TypeError(f"step_check must be True or False, got {step_check!r}")
-    limit = math.inf if max_substep is None else check_max_substep(max_substep)
-    z, k_out, stepper, schedule, message = run(limit)
-    if step_check:
-        error = _window_error(aff, stepper, t, w, z, k_out, schedule)
-        first = None
-        for _ in range(MAX_REFINEMENTS):
-            if error <= STEP_TOLERANCE:
-                break
-            first = first or (error, stepper.dt / stepper.substeps)
-            limit = shorter_substep(stepper.dt / stepper.substeps, error)
-            z = k_out = None  # the rejected record goes before its rerun is built
-            z, k_out, stepper, schedule, message = run(limit)
-            error = _window_error(aff, stepper, t, w, z, k_out, schedule)
-        check = report(error, stepper.dt / stepper.substeps, first)
-    else:
-        check = report(None, stepper.dt / stepper.substeps, None)
-    message = f"{message}; {check}"
+    limit = None if max_substep is None else check_max_substep(max_substep)
+    (z, k_out, stepper, schedule, message), check = refined(checked, limit)
+    message = f"{message}; {report(*check)}"
     y = z @ aff.c0.T + (k_out[:, None] * (z @ aff.c1.T)) + w.T @ aff.d.T
     x = z @ aff.to_state.T
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(x))):

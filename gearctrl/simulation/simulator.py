@@ -43,15 +43,14 @@ from ._engine import (
     _spectral_radius,
     _steady_state,
     _stiffness_at,
+    _substep_count,
 )
 from .step_check import (
     CHECK_MESH_PERIODS,
-    MAX_REFINEMENTS,
-    STEP_TOLERANCE,
     acceleration_floor,
     check_max_substep,
+    refined,
     report,
-    shorter_substep,
     step_error,
 )
 
@@ -161,12 +160,6 @@ def _coarse_intervals(gearbox: Gearbox, meshes: Sequence[MeshStiffness]) -> int:
     return max(1, math.ceil(1.0 / (speed * _COARSE_SUBSTEPS * substep) - 1e-9))
 
 
-def _substep_of(interval: float, longest: float) -> float:
-    """[s] The CF4 substep of an ``interval`` [s] cut into the fewest equal substeps of
-    at most ``longest`` [s] (as :func:`_interval_grid` cuts it)."""
-    return interval / max(1, math.ceil(interval / longest - 1e-9))
-
-
 def _check_balanced(gearbox: Gearbox) -> None:
     if not gearbox.is_balanced:
         raise ValueError(
@@ -201,17 +194,13 @@ def _run(*args: object, **kwargs: object) -> tuple:
     check), the longest substep used [s], and the first run's estimate and substep
     when the record was rerun (else None).
     """
+    def checked(limit: float | None) -> tuple[tuple, float | None, float]:
+        *out, (error, substep) = _run_checked(*args, **{**kwargs, "max_substep": limit})
+        return out, error, substep
+
     with np.errstate(over="ignore", invalid="ignore"):
-        *out, (error, substep) = _run_checked(*args, **kwargs)
-        first = None
-        for _ in range(MAX_REFINEMENTS):
-            if error is None or error <= STEP_TOLERANCE:
-                break
-            first = first or (error, substep)
-            out = None  # the rejected record goes before its rerun is built
-            *out, (error, substep) = _run_checked(
-                *args, **{**kwargs, "max_substep": shorter_substep(substep, error)})
-    return (*out, (error, substep, first))
+        out, check = refined(checked, kwargs.get("max_substep"))
+    return (*out, check)
 
 
 def _run_checked(
@@ -370,7 +359,8 @@ def _run_checked(
             n_int = math.ceil(CHECK_MESH_PERIODS * period / mesh_periods)
             i0 = (peak - math.ceil(0.5 * period / mesh_periods)) % period
             rows = (i0 + np.arange(n_int)) % period
-            used = _substep_of(1.0 / (period * cycle), substep)
+            interval = 1.0 / (period * cycle)  # [s]
+            used = interval / _substep_count(interval, substep)
             fine = window(w[c : c + 1, i0], i0 / period, n_int, 1.0 / period, 0.5 * used,
                           [meshes[c]])
             error = step_error(acc[c : c + 1][..., rows], fine, peaks[c : c + 1])
@@ -455,7 +445,7 @@ def _run_checked(
         start = start[c : c + 1]
         n_int = math.ceil(CHECK_MESH_PERIODS * float(ratio) / mesh_periods)
         coarse = window(start, 0.0, n_int, step, substep, [meshes[c]])
-        used = _substep_of(step / cycle, substep)
+        used = step / cycle / _substep_count(step / cycle, substep)
         scale = np.maximum(np.abs(coarse).max(axis=-1), floor)
         error = step_error(coarse, window(start, 0.0, n_int, step, 0.5 * used,
                                            [meshes[c]]), scale)

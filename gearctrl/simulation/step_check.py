@@ -23,6 +23,7 @@ step check: half the substeps change the accelerations by 3.1e-07 of their maxim
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 
 import numpy as np
 
@@ -37,6 +38,7 @@ __all__ = [
     "StepAccuracyWarning",
     "acceleration_floor",
     "check_max_substep",
+    "refined",
     "step_error",
     "shorter_substep",
     "report",
@@ -82,15 +84,15 @@ class StepAccuracyWarning(GearctrlWarning):
 
     >>> import warnings
     >>> import gearctrl as gc
-    >>> from gearctrl.simulation import _engine, simulator
+    >>> from gearctrl.simulation import _engine, step_check
     >>> box = gc.baseline()
     >>> mesh = gc.mesh_stiffness(box.pair)
-    >>> saved = _engine._MAX_SUBSTEP, simulator.MAX_REFINEMENTS
-    >>> _engine._MAX_SUBSTEP, simulator.MAX_REFINEMENTS = 100e-6, 0
+    >>> saved = _engine._MAX_SUBSTEP, step_check.MAX_REFINEMENTS
+    >>> _engine._MAX_SUBSTEP, step_check.MAX_REFINEMENTS = 100e-6, 0
     >>> with warnings.catch_warnings(record=True) as caught:
     ...     warnings.simplefilter("always")
     ...     res = gc.simulate(box, mesh, revolutions=1, outputs="y1")
-    >>> _engine._MAX_SUBSTEP, simulator.MAX_REFINEMENTS = saved
+    >>> _engine._MAX_SUBSTEP, step_check.MAX_REFINEMENTS = saved
     >>> caught[0].category.__name__, res.step_error > 1e-5
     ('StepAccuracyWarning', True)
     """
@@ -149,6 +151,28 @@ def shorter_substep(substep: float, error: float) -> float:
     tolerance, a margin for the window's estimate (0.8 to 1.3 of the record's error).
     """
     return substep * (0.5 * STEP_TOLERANCE / error) ** 0.25
+
+
+def refined(run: Callable[[float | None], tuple[object, float | None, float]],
+            limit: float | None) -> tuple[object, tuple]:
+    """A record from ``run(limit)``, rerun with shorter substeps while its check misses
+    ``STEP_TOLERANCE`` (at most ``MAX_REFINEMENTS`` times).
+
+    ``run(limit)`` simulates with substeps of at most ``limit`` [s] (None: the step
+    rule) and returns the record, the check's estimate (None without a check) and the
+    longest substep it used [s]. Returns the last record and the arguments of
+    :func:`report`: the estimate, the substep, and the first run's estimate and
+    substep if the record was rerun (else None).
+    """
+    record, error, substep = run(limit)
+    first = None
+    for _ in range(MAX_REFINEMENTS):
+        if error is None or error <= STEP_TOLERANCE:
+            break
+        first = first or (error, substep)
+        record = None  # the rejected record goes before its rerun is built
+        record, error, substep = run(shorter_substep(substep, error))
+    return record, (error, substep, first)
 
 
 def report(error: float | None, substep: float, first: tuple[float, float] | None,

@@ -32,7 +32,7 @@ import scipy.linalg
 from .._validate import check_finite_array, check_in_range, check_positive
 from ..gearbox import Gearbox
 from ..mesh import MeshStiffness
-from ..simulation._engine import _A1, _A2, _C1, _C2, _check_gearbox_mesh
+from ..simulation._engine import _A1, _A2, _C1, _C2, _check_gearbox_mesh, _substep_count
 
 __all__ = ["FloquetResult", "floquet", "monodromy_matrix"]
 
@@ -267,8 +267,8 @@ def monodromy_matrix(
     edges = np.unique(np.concatenate([[0.0, period], bps]))
     starts, lengths = [], []
     for a, b in zip(edges[:-1], edges[1:], strict=True):
-        # The -1e-9 keeps an exact multiple of step from gaining a step through rounding.
-        n = max(1, math.ceil((b - a) / step - 1e-9))
+        # an exact multiple of step does not gain a step through rounding
+        n = _substep_count(b - a, step)
         h = (b - a) / n
         starts.append(a + h * np.arange(n))
         lengths.append(np.full(n, h))
