@@ -111,7 +111,9 @@ def test_pinion_run_up_matches_stiff_solver(box, cracked):
     speed = res.outputs[res.output_labels.index("theta1_dot")]
     assert speed[-1] / w1 > 1.15  # the speed really changes
     ref = _reference(ltv, t, u, x0, lambda tt, x: ltv.state_matrix(tt, x))
-    # measured: 4e-7 of the maximum for y1_ddot (substeps of 2.5 us in pinion mode)
+    # the step rule's 4 us (a fixed angle at the 36 Hz reached) leaves 1.2e-6 of y1_ddot
+    # here, and the step check reruns: measured 4.4e-7 at 2.9 us
+    assert "after shortening the substeps" in res.message
     for name in ("y1_ddot", "delta", "theta1_dot", "y1"):
         i = res.output_labels.index(name)
         assert np.max(np.abs(res.outputs[i] - ref[i])) <= 1e-6 * np.max(np.abs(ref[i])), name

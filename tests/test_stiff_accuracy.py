@@ -111,10 +111,27 @@ def _reference(box, mesh, x0, t, *, rtol=1e-10, torque=None, pinion=False, pi=No
         def crossing(tt, zz, side=side):
             return theta1 @ zz[:6] - side[1]
 
+        def jac(tt, zz, side=side):
+            # the analytic Jacobian (of the frozen stiffness: Radau only needs it for its
+            # Newton steps). Finite differences of the stiff right-hand side overflowed
+            # on the lightest gears under one BLAS threading and not another.
+            k = stiffness(tt, zz[:6], side)
+            out = np.zeros((zz.size, zz.size))
+            out[:6, 6:12] = np.eye(6)
+            out[6:12, :6] = -m_inv @ (k0 + k * gg)
+            out[6:12, 6:12] = -m_inv @ (c0 + mu * k * gg)
+            if pi is not None:
+                kp, ki, _, _ = pi
+                b_m1 = m_inv @ b_w[:, 0]  # the motor torque's acceleration per N m
+                out[6:12, 6:12] -= kp * np.outer(b_m1, theta_m_dot)
+                out[6:12, 12] = ki * b_m1
+                out[12, 6:12] = -theta_m_dot
+            return out
+
         crossing.terminal, crossing.direction = True, 1.0
         sol = scipy.integrate.solve_ivp(
             rhs, (now, end), z, method="Radau", rtol=rtol, atol=1e-3 * rtol * scale,
-            dense_output=True, events=crossing if pinion else None)
+            jac=jac, dense_output=True, events=crossing if pinion else None)
         assert sol.success, sol.message
         stop = sol.t[-1]
         for i in np.flatnonzero((t >= now) & (t <= stop)):
@@ -225,9 +242,11 @@ def test_sample_just_after_a_tooth_entry(box, cracked):
 def test_every_acceleration_of_a_pinion_run_up(box, cracked):
     """The pinion law on a hard run-up (20 % more speed within 3 ms), against the same
     reference meshing at its own pinion angle (restarted where the angle crosses a
-    tooth entry or exit). Measured 3.2e-8 (theta_b_ddot) to 4.0e-7 (y1_ddot), and
-    1.8e-7 for theta1_ddot, which the full-state reference cannot resolve below 1e-5;
-    the former tails left 2.0e-6 to 2.5e-5 of the shaft accelerations."""
+    tooth entry or exit). The step rule's 4 us (a fixed angle at the 36 Hz reached)
+    left 1.2e-6 of y1_ddot; the step check saw it and reran at 2.9 us: measured
+    2.6e-8 (theta_b_ddot) to 4.4e-7 (y1_ddot), and 1.9e-7 for theta1_ddot, which the
+    full-state reference cannot resolve below 1e-5; the former tails left 2.0e-6 to
+    2.5e-5 of the shaft accelerations."""
     steady = gc.simulate(box, cracked, revolutions=1, fs=FS)
     x0 = steady.states[:, 0].copy()
     t = np.arange(151) / FS
@@ -250,7 +269,7 @@ def test_every_acceleration_of_a_pi_speed_loop(box, cracked, mesh_angle):
     motor torque now follows the motor's speed, and the integrator is a state of the
     loop. Every acceleration, including the motor shaft's, which the feedback drives
     directly. Measured at the nominal angle 2.8e-9 (theta1_ddot) to 8.0e-7 (y1_ddot),
-    at the pinion angle 3.9e-9 to 9.9e-8."""
+    at the pinion angle 1.7e-8 to 4.5e-7 (both laws step as the simulator)."""
     import control as ct
 
     r = box.rigid_body_mode

@@ -74,9 +74,7 @@ from ._engine import (
     _A2,
     _C1,
     _C2,
-    _SUBSTEP_SPEED,
     _TAILS,
-    _base_substep,
     _ExpTable,
     _kappas,
     _max_substep,
@@ -98,24 +96,15 @@ from .step_check import (
 
 __all__ = ["input_output_response"]
 
-_PINION_SHARE = 0.5
-"""The pinion law's longest CF4 substep: this share of the open-loop simulator's at
-30 Hz (``_base_substep``: 5 us on the baseline, shorter for a faster mesh mode), or the
-simulator's at the speed if that is shorter (a fixed angle of the pinion above 30 Hz).
-Measured against a stiff reference on the cracked baseline at 30 Hz, as shares of the
-acceleration maximum: at constant speed 10 us leaves 7e-6, 5 us 7e-7 (also in the PI
-speed loop, which steps as the simulator), 2.5 us 9e-8 (fourth order). A run-up
-changes the stiffness faster and excites the train harder: +20 % speed in 3 ms leaves
-2.6e-6 at 5 us, 4e-7 at 2.5 us, so the pinion law, made for changing speed, steps half
-as long. At higher speeds the fixed angle is fine enough alone: the same run-up from
-100 Hz left 4.9e-7 at its 1.25 us, 5.4e-7 at half of it. The speed is the fastest the
-pinion turns in the record (from the mean-stiffness pass)."""
 _UNIFORM_RTOL = 1e-9
 """Time points whose spacing varies by more than this (relative) are refused."""
 _ANGLE_TOL = 1e-9
 """[rad] The pinion-angle iteration stops once no sample moves by more than this: the
 stiffness then moves by < 1e-8 of itself, while rounding alone leaves ~1e-12 of the
-angle (1e-10 rad after 100 rad)."""
+angle (1e-10 rad after 100 rad). Passes beyond this cannot do better: on the cracked
+baseline's run-up (0.5 s, about 110 rad) thirty passes wandered at that floor, the angle by
+1e-11 to 3e-11 rad and the accelerations by 4e-8 to 2e-7 of their maximum from pass to
+pass, and the third pass was within that spread of all later ones."""
 _MAX_ITER = 30
 _MAX_PERIOD_MAPS = 2**15
 _CHUNK = 2**14
@@ -1229,9 +1218,11 @@ def input_output_response(
     def stepper_at(speed: float, limit: float) -> _Stepper:
         """The stepper whose substeps suit a pinion turning at up to ``speed`` [Hz],
         and are at most ``limit`` [s]."""
+        # The pinion law steps as the simulator does. A hard run-up excites the train
+        # harder (+20 % speed in 3 ms left 1.2e-6 of the acceleration maximum at the
+        # 4 us of 36 Hz); the step check sees that in its window and reruns (2.9 us,
+        # 4.4e-7), where a fixed half-length substep made every run-up pay for it.
         substep = _max_substep(box, [mesh], speed)
-        if ltv.mesh_angle == "pinion":
-            substep = min(substep, _PINION_SHARE * _base_substep(box, [mesh], _SUBSTEP_SPEED))
         # the stiff rates that set the tail: at the mean of the samples, as the simulator
         return _Stepper.build(aff, float(t[1] - t[0]), k_range, float(np.mean(mesh.stiffness)),
                               min(substep, limit), w, whole_steps=ltv.mesh_angle == "pinion")
