@@ -42,10 +42,13 @@ def _reference(sys, t, u, x0, jac):
 
 @pytest.mark.parametrize("revolutions", [1, 6])
 def test_open_loop_equals_simulate(box, cracked, revolutions):
-    """Two exact discretisations of one system agree: measured 1.8e-11 (y1) to 1.7e-9
-    (theta_m_ddot) of each maximum over one revolution, 2.5e-11 to 2.2e-9 (y2_dot)
-    over six, where both reuse the maps of one revolution of intervals a third of a
-    sample long (50 kHz at 30 Hz: 3 revolutions every 5000 samples). Both step the
+    """Two exact discretisations of one system agree: measured 3.1e-13 (y1) to 3.6e-10
+    (theta_m_ddot) of each maximum over one revolution, 4.9e-13 to 1.4e-9
+    (theta_m_ddot; all but the two shaft accelerations below 2e-11) over six, where
+    both reuse the maps of one revolution of intervals a third of a sample long
+    (50 kHz at 30 Hz: 3 revolutions every 5000 samples). Before the exponentials
+    squared their increment (test_free_rotation_keeps_its_speed) it was 1.6e-11 to
+    2.2e-9 (y2_dot). Both step the
     deviation from the static deflection; before they did, the slow twist mode
     (-0.088 1/s) integrated the rounding of the static twist in their forcing, and they
     agreed to 1.2e-9 to 8.5e-9. What is left is the rounding of the double-precision
@@ -61,7 +64,10 @@ def test_open_loop_equals_simulate(box, cracked, revolutions):
     for name in ("y1", "y2_dot", "delta", "y1_ddot", "theta1_ddot", "theta_m_ddot"):
         a = steady.outputs[steady.output_labels.index(name)]
         b = res.outputs[res.output_labels.index(name)]
-        assert np.max(np.abs(a - b)) <= 5e-9 * np.max(np.abs(a)), name
+        # the shaft accelerations are a 1.4e9 1/s damping rate times a tiny relative
+        # velocity, which amplifies the rounding; the rest is 100 times closer
+        bound = 5e-9 if name in ("theta1_ddot", "theta_m_ddot") else 1e-10
+        assert np.max(np.abs(a - b)) <= bound * np.max(np.abs(a)), name
 
 
 def test_pi_loop_matches_stiff_solver(box, cracked):
@@ -247,6 +253,45 @@ def test_smooth_user_curve_is_stepped_where_it_changes_fast(box, n_points):
     ref_p = _reference(ltv_p, t, u, x0, ltv_p.state_matrix)
     pinion = gc.input_output_response(ltv_p, t, u, x0)
     assert np.max(np.abs(pinion.outputs[i] - ref_p[i])) <= 1e-6 * scale
+
+
+def test_free_rotation_keeps_its_speed(box):
+    """At constant stiffness, on the static deflection, the gearbox turns as one body:
+    the pinion angle is ``theta0 + w t`` and the speed stays. Measured 7e-14 rad and
+    3e-14 rad/s over 0.1 s. When the exponentials squared ``I + E`` instead of ``E``,
+    the free rotation's eigenvalue 1 came out 1 - 2e-12 per sample interval: the speed
+    drifted by 8.6e-7 rad/s and the angle by 8.6e-8 rad, which moves the tooth entries
+    of the pinion law by 5e-10 s."""
+    theta = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    const = gc.MeshStiffness.from_samples(theta, np.full(64, 3.5e8),
+                                          n_pinion=box.pair.n_pinion)
+    _, x0 = _operating_state(box, const)
+    w1 = 2 * np.pi * box.input_speed
+    t = np.arange(5000) / FS  # [s] 0.1 s
+    u = [box.motor_torque, box.resolved_load_torque, 0.0, 0.0]
+    res = gc.input_output_response(box.ltv(const), t, u, x0)
+    angle = res.outputs[res.output_labels.index("theta1")]
+    speed = res.outputs[res.output_labels.index("theta1_dot")]
+    assert np.max(np.abs(angle - (angle[0] + w1 * t))) <= 1e-11
+    assert np.max(np.abs(speed - w1)) <= 1e-12 * w1
+
+
+def test_exponential_keeps_an_eigenvalue_one_exact():
+    """A free rotation beside a stiff mode: twelve squarings of ``I + E`` left its
+    diagonal 2.3e-10 short of 1; squaring ``E`` leaves it exact, and the stiff block
+    agrees with scipy's expm."""
+    import scipy.linalg
+
+    from gearctrl.simulation._engine import _expm
+
+    a = np.zeros((4, 4))
+    a[0, 1] = 1.0  # angle' = speed, speed' = 0
+    a[2, 3], a[3, 2], a[3, 3] = 1.0, -1e12, -1e5  # a stiff, damped mode
+    e = _expm(1e-5 * a[None])[0]
+    assert e[0, 0] == 1.0 and e[1, 1] == 1.0
+    assert abs(e[0, 1] - 1e-5) <= 1e-20
+    ref = scipy.linalg.expm(1e-5 * a)
+    assert np.allclose(e[2:, 2:], ref[2:, 2:], rtol=1e-10, atol=1e-12 * np.abs(ref).max())
 
 
 def test_static_state_stays_put_at_constant_stiffness(box):

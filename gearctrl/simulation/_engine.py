@@ -503,16 +503,23 @@ def _expm(a: np.ndarray) -> np.ndarray:
         a6 @ (b[13] * a6 + b[11] * a4 + b[9] * a2) + b[7] * a6 + b[5] * a4 + b[3] * a2 + b[1] * eye
     )
     v = a6 @ (b[12] * a6 + b[10] * a4 + b[8] * a2) + b[6] * a6 + b[4] * a4 + b[2] * a2 + b[0] * eye
-    r = np.linalg.solve(v - u, v + u)
+    # The approximant is I + E with E = (V - U)^-1 (2 U), and the squarings act on E:
+    # (I + E)^2 = I + (2 E + E E). Squaring I + E itself rounds every diagonal entry
+    # to 1 + ulp, and s squarings raise that to 2**s ulp: a map's eigenvalue 1 (the
+    # free rotation, exactly 1) came out 1 - 2e-12 after twelve squarings, so a loop
+    # stepped through such maps lost 2e-12 of its speed per sample interval, 2.4e-7
+    # rad/s of 63 rad/s over 0.1 s (the pinion angle 1.4e-8 rad off, which moves the
+    # tooth entries by 2e-10 s). E keeps the increments to their own precision.
+    e = np.linalg.solve(v - u, 2.0 * u)
     # Square each matrix only as often as its own s: matrices of different norms share
     # the batch without over-squaring the small ones.
     for j in range(int(s.max(initial=0))):
         sel = s > j
         if sel.all():
-            r = r @ r
+            e = 2.0 * e + e @ e
         else:
-            r[sel] = r[sel] @ r[sel]
-    return r.reshape(shape)
+            e[sel] = 2.0 * e[sel] + e[sel] @ e[sel]
+    return (e + eye).reshape(shape)
 
 
 def _expm_balanced(a: np.ndarray) -> np.ndarray:
