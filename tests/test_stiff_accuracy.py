@@ -296,6 +296,26 @@ def test_every_acceleration_of_a_pi_speed_loop(box, cracked, mesh_angle):
         assert err <= 1e-6, (name, err)
 
 
+@pytest.mark.parametrize("lag", [30e-9, 60e-9])
+def test_every_acceleration_just_after_a_tooth_entry(box, cracked, lag):
+    """A tooth enters ``lag`` before a sample: the sample sits in the boundary layer of
+    the ``theta2 - theta_b`` coupling (1.1e8 1/s, 9 ns), where the shaft accelerations
+    still carry how the stiff mode met the jump. The CF4 step ending at the entry left
+    it on a lagging equilibrium: at 30 ns theta_b_ddot came out 1.3e-5 of its maximum
+    off (6.7e-6 at half the substep), at 60 ns 5.2e-7. That piece now ends with the
+    stiff tail: theta_b_ddot at the sample measured 5.1e-10 to 1.8e-8 (simulate and
+    the loop, both lags), every acceleration of either record within 6.5e-7."""
+    brk = cracked.breakpoints[1]  # [rad] the first tooth exit or entry after 0
+    fast = box.replace(input_speed=brk / (2 * np.pi * (57 / FS - lag)))  # [Hz]
+    x0, res, ref = _transient(fast, cracked, 70)
+    state = x0.copy()
+    state[6:] += 2 * np.pi * fast.input_speed * fast.rigid_body_mode
+    u = [fast.motor_torque, fast.resolved_load_torque, 0.0, 0.0]
+    loop = gc.input_output_response(fast.ltv(cracked), res.time, u, state)
+    for out in (res, loop):
+        _assert_within(out, ref, 70)
+
+
 def test_every_acceleration_at_a_high_speed(box):
     """At 100 Hz the stiffness varies 3.3 times faster in time than at 30 Hz: the
     substeps shrink with the speed (a fixed angle of the pinion above 30 Hz). Measured

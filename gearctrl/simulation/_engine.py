@@ -677,6 +677,9 @@ def _make_grid(
             sel = cnt > j
             cuts[sel, 1 + j] = allb[first[idx][sel] + j]
         cuts[np.arange(idx.size), cnt + 1] = starts[idx] + step
+        # the last piece after a jump is too short for the tail (see `short` below)
+        short_last = (cuts[np.arange(idx.size), cnt + 1] - cuts[np.arange(idx.size), cnt]
+                      <= 2.0 * tail) & (tail > 0.0)
         for j in range(n_cut + 1):
             ok = cnt >= j
             a, b = cuts[ok, j], cuts[ok, j + 1]
@@ -684,6 +687,15 @@ def _make_grid(
             # only the last piece ends at the sample instant, so only it gets the stiff
             # tail (and only when it is long enough to hold it twice over)
             with_tail = last & (b - a > 2.0 * tail) & (tail > 0.0)
+            # ... and the piece before a short last one: it ends at the jump, and the
+            # stiff modes must reach the jump on their own equilibrium, not on the
+            # lagging one of a CF4 step, because they have less than two tails to forget
+            # that lag before the sample. Without this tail, an entry 30 ns before the
+            # sample left theta_b_ddot 1.3e-5 of its maximum off, falling only with
+            # the substep (6.7e-6 at half of it), and a pinion-law loop, whose entry
+            # instants move with the substep, did not converge there at all.
+            pre_tail = (cnt[ok] == j + 1) & short_last[ok] & (b - a > 2.0 * tail)
+            with_tail |= pre_tail
             # A jump within two tails of the interval end (kinks there are not cut at):
             # the stiff modes are still relaxing from it at the sample, and a CF4 step
             # over the short last piece would put them on the equilibrium of its

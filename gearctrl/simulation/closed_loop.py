@@ -768,10 +768,17 @@ class _Stepper:
             # entry). The whole piece is one map of the tail's kind instead: exact for
             # the relaxation, to first order in the stiffness slope.
             short_end = tail > 0.0 and not with_tail and c.size > 0
+            # the piece before that short one ends at the jump with a tail of its own,
+            # so that the stiff modes reach the jump on their equilibrium, not on a CF4
+            # step's lagging one, which they could not forget before the sample (as in
+            # the open-loop grid, _make_grid)
+            pre_tail = short_end and c.size > 0 and (
+                c[-1] - (c[-2] if c.size > 1 else a0) > 2.0 * tail)
             if short_end:
                 short_piece = edges[-1] - edges[-2]
                 edges = edges[:-1]
-            if with_tail:
+                jump_at = edges[-1]
+            if with_tail or pre_tail:
                 edges[-1] -= tail
             for a, b in zip(edges[:-1], edges[1:], strict=True):
                 if self.whole_steps:
@@ -790,12 +797,19 @@ class _Stepper:
                 start += list(a + np.concatenate([[0.0], np.cumsum(steps[:-1])]))
                 length += steps
                 kind += [-1] * n_sub
-                at_cut += [False] * (n_sub - 1) + [b < edges[-1] or short_end]
+                at_cut += [False] * (n_sub - 1) + [b < edges[-1]
+                                                   or (short_end and not pre_tail)]
+            if pre_tail:  # the tail before the jump, which ends on the cut
+                own.append(j)
+                start.append(jump_at - tail)
+                length.append(tail)
+                kind.append(_TAILS)
+                at_cut.append(True)
             # the short last piece after a jump, or the tail: one piece of the tail's
             # kind, whose map comes from _TailTable
             if short_end or with_tail:
                 own.append(j)
-                start.append(edges[-1])
+                start.append(jump_at if short_end else edges[-1])
                 length.append(short_piece if short_end else tail)
                 kind.append(_TAILS)
                 at_cut.append(False)
