@@ -772,8 +772,7 @@ class _Stepper:
             # so that the stiff modes reach the jump on their equilibrium, not on a CF4
             # step's lagging one, which they could not forget before the sample (as in
             # the open-loop grid, _make_grid)
-            pre_tail = short_end and c.size > 0 and (
-                c[-1] - (c[-2] if c.size > 1 else a0) > 2.0 * tail)
+            pre_tail = short_end and c[-1] - (c[-2] if c.size > 1 else a0) > 2.0 * tail
             if short_end:
                 short_piece = edges[-1] - edges[-2]
                 edges = edges[:-1]

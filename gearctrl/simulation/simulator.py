@@ -358,12 +358,12 @@ def _run_checked(
             peak = int(np.argmax((np.abs(acc[c]) / peaks[c][:, None]).max(axis=0)))
             n_int = math.ceil(CHECK_MESH_PERIODS * period / mesh_periods)
             i0 = (peak - math.ceil(0.5 * period / mesh_periods)) % period
-            rows = (i0 + np.arange(n_int)) % period
+            in_window = (i0 + np.arange(n_int)) % period  # the window's phases
             interval = 1.0 / (period * cycle)  # [s]
             used = interval / _substep_count(interval, substep)
             fine = window(w[c : c + 1, i0], i0 / period, n_int, 1.0 / period, 0.5 * used,
                           [meshes[c]])
-            error = step_error(acc[c : c + 1][..., rows], fine, peaks[c : c + 1])
+            error = step_error(acc[c : c + 1][..., in_window], fine, peaks[c : c + 1])
         n_eval = min(n, period)
         # Sample k sits at phase (k Q mod P) / P of a period; the steady state repeats
         # every period, so every sample reads the state at its phase.
