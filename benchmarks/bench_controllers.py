@@ -12,8 +12,10 @@ Cases, 0.5 s at 50 kHz around the cracked baseline (PI crossover 50 rad/s):
    limit active a fifth of the record or more (target <= 3x case 4);
 6. the continuous PI with the same limit, switching inside the intervals (against 1);
 7. a run-up from rest to 30 Hz under ``mesh_angle="pinion"`` (ramped reference), against
-   LSODA (rtol 1e-7, analytic Jacobian) timed over a window at the top speed and scaled
-   to the record (its cost per simulated second grows with the speed; target >= 300x).
+   LSODA (rtol 1e-7, analytic Jacobian) timed over a short window in the middle of each
+   fifth of the record and scaled to that fifth (its cost per simulated second grows with
+   the speed, so one window at the top speed would overprice the slow start; target
+   >= 300x).
 
 gearctrl's times are the shortest of ``--repeat`` runs (CPU time of this process, which
 the machine's other load disturbs least); LSODA once.
@@ -37,6 +39,7 @@ FS = 50e3  # [Hz]
 DURATION = 0.5  # [s]
 TS = 2e-4  # [s] the digital controller's sampling time
 LIMIT = 13.0  # [N m] the motor's torque limit
+SEGMENTS = 5  # parts of the run-up record, each priced by one LSODA window
 
 
 def timed(fn, repeat):
@@ -60,7 +63,7 @@ def parts(box):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--window", type=float, default=0.002, help="[s] LSODA window")
+    parser.add_argument("--window", type=float, default=0.01, help="[s] LSODA windows")
     args = parser.parse_args()
     warnings.simplefilter("ignore", UserWarning)  # python-control's unused signals
     print("gearctrl controller benchmark")
@@ -136,30 +139,46 @@ def main():
     top = res.outputs[0].max() / (2 * np.pi)
     print(f"  {'7. run-up from rest to 30 Hz, pinion law, limited PI':58s} {sec:7.3f} s "
           f"(top {top:.1f} Hz; {res.message.split(';')[0]})")
-    j0 = t.size - round(args.window * FS) - 1
-    tw, uw, xw = t[j0:] - t[j0], ramp[:, j0:], res.states[:, j0].copy()
-    turns = np.floor(xw[2] / (2 * np.pi))
-    xw[:6] -= 2 * np.pi * turns * box.rigid_body_mode  # angles in the first turn
     b_m1 = box.first_order_matrices()[1][:, 0]
     i_w = gc.STATE_NAMES.index("theta_m_dot")
 
-    def jac(tt, x):
-        out = np.zeros((13, 13))
-        out[:12, :12] = pin.state_matrix(tt, x[:12])
-        demand = kp * (np.interp(tt, tw, uw[0]) - x[i_w]) + ki * x[12]
-        if 0.0 < demand < LIMIT:
-            out[:12, i_w] -= kp * b_m1
-            out[:12, 12] = ki * b_m1
-        out[12, i_w] = -1.0
-        return out
+    def lsoda_window(j0):
+        """CPU seconds of LSODA over ``--window`` from time point ``j0``, started from
+        gearctrl's state there."""
+        j1 = j0 + round(args.window * FS) + 1
+        tw, uw, xw = t[j0:j1] - t[j0], ramp[:, j0:j1], res.states[:, j0].copy()
+        turns = np.floor(xw[2] / (2 * np.pi))
+        xw[:6] -= 2 * np.pi * turns * box.rigid_body_mode  # angles in the first turn
 
-    t0 = time.process_time()
-    ct.input_output_response(run_loop, tw, uw, xw, solve_ivp_method="LSODA",
-                             solve_ivp_kwargs={"jac": jac, "rtol": 1e-7, "atol": 1e-14})
-    t_lsoda = (time.process_time() - t0) * (t.size - 1) / (tw.size - 1)
-    print(f"  LSODA rtol 1e-7 with the analytic Jacobian, scaled from {args.window * 1e3:g} ms "
-          f"at the top speed: {t_lsoda:8.1f} s = {t_lsoda / sec:6.0f}x gc (target >= 300x)")
+        def jac(tt, x):
+            out = np.zeros((13, 13))
+            out[:12, :12] = pin.state_matrix(tt, x[:12])
+            demand = kp * (np.interp(tt, tw, uw[0]) - x[i_w]) + ki * x[12]
+            if 0.0 < demand < LIMIT:
+                out[:12, i_w] -= kp * b_m1
+                out[:12, 12] = ki * b_m1
+            out[12, i_w] = -1.0
+            return out
 
+        t0 = time.process_time()
+        ct.input_output_response(run_loop, tw, uw, xw, solve_ivp_method="LSODA",
+                                 solve_ivp_kwargs={"jac": jac, "rtol": 1e-7, "atol": 1e-14})
+        return time.process_time() - t0
+
+    # LSODA's cost per simulated second grows with the speed (more tooth entries to
+    # resolve): one window at the middle of each of SEGMENTS equal parts of the record,
+    # each scaled to its part, so that the slow start is not priced at the top speed
+    n_win = round(args.window * FS)
+    edges = np.linspace(0, t.size - 1, SEGMENTS + 1).round().astype(int)
+    costs = []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        j0 = min((a + b) // 2, t.size - 1 - n_win)
+        costs.append(lsoda_window(j0) * (b - a) / n_win)
+    t_lsoda = float(np.sum(costs))
+    speeds = ", ".join(f"{c:.0f}" for c in costs)
+    print(f"  LSODA rtol 1e-7 with the analytic Jacobian, {args.window * 1e3:g} ms windows in "
+          f"{SEGMENTS} parts scaled to them ({speeds} s): {t_lsoda:8.1f} s = "
+          f"{t_lsoda / sec:6.0f}x gc (target >= 300x)")
 
 if __name__ == "__main__":
     main()

@@ -368,3 +368,33 @@ def test_healthy_stiffness_repeats_every_mesh_period(shift, angle):
     # interpolated curve repeats only to its interpolation error (up to 2.4e-5 measured
     # on 2e5 random angles away from the jumps)
     np.testing.assert_allclose(_HEALTHY(angle + shift * period), _HEALTHY(angle), rtol=1e-4)
+
+
+def test_tabulated_interpolation_rule_equals_the_rule_at_each_angle():
+    """The per-stretch table gives, bit for bit, the interpolation rule applied at each
+    angle itself: at breakpoints, a rounding error short of them, at samples, inside the
+    one-sample pieces and outside [0, 2 pi)."""
+    from gearctrl.mesh import curve
+
+    pair = GearPair.from_diametral_pitch(8, 19, 48, face_width=0.016)
+    mesh = mesh_stiffness(pair, crack=Crack(1e-3))
+    angle, bps = mesh.angle, mesh.breakpoints
+    rng = np.random.default_rng(3)
+    theta = np.concatenate([rng.uniform(-7.0, 20.0, 20000), bps, np.nextafter(bps, 0.0),
+                            bps + 2 * np.pi, angle, angle + 1e-12, [0.0, 2 * np.pi]])
+    j0, j1, w = curve._interpolation(angle, bps, theta)
+    # the rule at each angle directly (after the same snapping onto breakpoints)
+    th = np.mod(theta, 2 * np.pi)
+    tol = 16.0 * np.spacing(np.maximum(np.abs(theta), 2 * np.pi))
+    ext = np.append(bps, bps[0] + 2 * np.pi)
+    nxt = ext[np.searchsorted(ext, th, side="left")]
+    th = np.where(nxt - th <= tol, np.mod(nxt, 2 * np.pi), th)
+    r0, r1, anchor, single, x0, x1 = curve._segment_rule(angle, bps, th, 2 * np.pi)
+    n = angle.size
+    assert np.array_equal(j0, np.where(single, anchor, r0) % n)
+    assert np.array_equal(j1, r1 % n)
+    assert np.array_equal(w, np.where(single, 0.0, (th - x0) / np.where(single, 1.0, x1 - x0)))
+    # a curve's own (read-only) arrays are tabulated once; writeable ones never cached
+    assert curve._segments(angle, bps, 2 * np.pi) is curve._segments(angle, bps, 2 * np.pi)
+    loose = angle.copy()
+    assert curve._segments(loose, bps, 2 * np.pi) is not curve._segments(loose, bps, 2 * np.pi)

@@ -14,6 +14,8 @@ matplotlib.
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -511,26 +513,13 @@ def _piece_index(theta: np.ndarray, bps: np.ndarray) -> np.ndarray:
     return (np.searchsorted(bps, theta, side="right") - 1) % bps.size
 
 
-def _interpolation(
-    angle: np.ndarray, bps: np.ndarray, theta: np.ndarray, period: float = _TWO_PI
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sample indices and weights of :func:`_evaluate`: ``y[j0] + w (y[j1] - y[j0])``.
-
-    They depend on the sample angles and the breakpoints only, so curves sampled alike
-    (a crack sweep) share them.
-    """
+def _segment_rule(
+    angle: np.ndarray, bps: np.ndarray, th: np.ndarray, period: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The interpolation rule at angles ``th`` in [0, period): sample indices ``j0``,
+    ``j1`` (unwrapped), the anchor of a one-sample piece, whether it is one, and the
+    angles ``x0``, ``x1`` of the two samples (unwrapped)."""
     n = angle.size
-    th = np.mod(theta, period)
-    th = np.where(th >= period, 0.0, th)  # mod can round up to the period
-    if bps.size:
-        # an angle a few rounding errors short of a breakpoint (e.g. 2 pi f t at the exact
-        # time of a tooth entry) is taken as the breakpoint: right-hand limit
-        # 16 ulps of the angle's magnitude: the rounding of 2 pi f t for large t grows with t,
-        # so the tolerance is relative to the angle, not to the period.
-        tol = 16.0 * np.spacing(np.maximum(np.abs(theta), period))
-        ext = np.append(bps, bps[0] + period)
-        nxt = ext[np.searchsorted(ext, th, side="left")]
-        th = np.where(nxt - th <= tol, np.mod(nxt, period), th)
     piece_s = _piece_index(angle, bps)
     piece_q = _piece_index(th, bps)
     # unwrapped sample index j has angle angle[j % n] + 2 pi (j // n); i is the last <= th
@@ -551,10 +540,68 @@ def _interpolation(
     anchor = np.where(left_ok, i, i + 1)
     # A piece with one sample is constant (weight 0 on the anchor sample).
     single = ~(same(j0) & same(j1)) | (n < 2)
-    x0, x1 = ang(j0), ang(j1)
-    # The inner where() avoids 0/0 for the single-sample case before it is masked out.
-    weight = np.where(single, 0.0, (th - x0) / np.where(single, 1.0, x1 - x0))
-    return np.where(single, anchor, j0) % n, j1 % n, weight
+    return j0, j1, anchor, single, ang(j0), ang(j1)
+
+
+_SEGMENTS: OrderedDict = OrderedDict()
+"""Segment tables of recently evaluated curve grids, by the identity of their (read-only)
+arrays: a simulation evaluates the same curve at tens of thousands of points per pass."""
+_SEGMENTS_LOCK = threading.Lock()
+
+
+def _segments(angle: np.ndarray, bps: np.ndarray, period: float) -> tuple:
+    """The rule of :func:`_segment_rule` on every stretch between consecutive sample
+    angles and breakpoints, where it is constant: the stretches' left ends, and per
+    stretch the two sample indices (wrapped), the left angle and the angle step (0 for
+    a one-sample piece)."""
+    key = (id(angle), id(bps), period)
+    with _SEGMENTS_LOCK:
+        hit = _SEGMENTS.get(key)
+        if hit is not None and hit[0] is angle and hit[1] is bps:
+            _SEGMENTS.move_to_end(key)
+            return hit[2]
+    n = angle.size
+    # which sample is the last at or before an angle, and which piece holds it, change
+    # only at sample angles and breakpoints: the rule is one per stretch between them
+    knots = np.unique(np.concatenate([[0.0], angle, bps]))
+    j0, j1, anchor, single, x0, x1 = _segment_rule(angle, bps, knots, period)
+    table = (knots, np.where(single, anchor, j0) % n, j1 % n, x0,
+             np.where(single, 0.0, x1 - x0), single)
+    if angle.flags.writeable or bps.flags.writeable:
+        return table  # arrays that may change are not cached
+    with _SEGMENTS_LOCK:
+        _SEGMENTS[key] = (angle, bps, table)  # holding the arrays keeps their ids theirs
+        if len(_SEGMENTS) > 64:
+            _SEGMENTS.popitem(last=False)
+    return table
+
+
+def _interpolation(
+    angle: np.ndarray, bps: np.ndarray, theta: np.ndarray, period: float = _TWO_PI
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sample indices and weights of :func:`_evaluate`: ``y[j0] + w (y[j1] - y[j0])``.
+
+    They depend on the sample angles and the breakpoints only, so curves sampled alike
+    (a crack sweep) share them. The rule is tabulated per stretch between samples and
+    breakpoints (:func:`_segments`), so an angle costs one search.
+    """
+    th = np.mod(theta, period)
+    th = np.where(th >= period, 0.0, th)  # mod can round up to the period
+    if bps.size:
+        # an angle a few rounding errors short of a breakpoint (e.g. 2 pi f t at the exact
+        # time of a tooth entry) is taken as the breakpoint: right-hand limit
+        # 16 ulps of the angle's magnitude: the rounding of 2 pi f t for large t grows with t,
+        # so the tolerance is relative to the angle, not to the period.
+        tol = 16.0 * np.spacing(np.maximum(np.abs(theta), period))
+        ext = np.append(bps, bps[0] + period)
+        nxt = ext[np.searchsorted(ext, th, side="left")]
+        th = np.where(nxt - th <= tol, np.mod(nxt, period), th)
+    knots, j0, j1, x0, dx, single = _segments(angle, bps, period)
+    seg = np.searchsorted(knots, th, side="right") - 1
+    # the same operations as the rule at th itself: (th - x0) / (x1 - x0)
+    step = dx[seg]
+    weight = np.where(single[seg], 0.0, (th - x0[seg]) / np.where(single[seg], 1.0, step))
+    return j0[seg], j1[seg], weight
 
 
 def _evaluate(
