@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from gearctrl.signals import (
     Orders,
     add_noise,
+    averaged_noise,
     decomposition_orders,
     difference_signal,
     dwt_detail,
@@ -74,6 +75,47 @@ def test_add_noise_is_gaussian_white():
     assert abs(noise.mean()) < 5 / math.sqrt(noise.size)
     lag1 = np.mean(noise[1:] * noise[:-1]) / np.mean(noise**2)
     assert abs(lag1) < 5 / math.sqrt(noise.size)
+
+
+
+def _tsa_of_noise_drawn_whole(x, snr, n_rev, rng, n):
+    """The average over revolutions of add_noise's noise: the slow way."""
+    noisy = add_noise(np.broadcast_to(x, (n, x.size)), snr, rng=rng)
+    return (noisy - x).reshape(n, n_rev, -1).mean(axis=1)
+
+
+@pytest.mark.parametrize("n_rev, points", [(3, 4), (1, 6), (20, 2)])
+def test_averaged_noise_has_the_distribution_of_the_averaged_record_noise(n_rev, points):
+    """Two-sample KS tests on the average's power and on one of its samples, the noise
+    of whole records averaged against averaged_noise: the same law. On records this
+    short the exact-power scaling matters (a sphere, not a Gaussian), and the tests see
+    it: independent sigma / sqrt(R) normals are refused."""
+    import scipy.stats
+
+    rng = np.random.default_rng(5)
+    x = np.tile(rng.standard_normal(points), n_rev)
+    n = 20000
+    slow = _tsa_of_noise_drawn_whole(x, 3.0, n_rev, 1, n)
+    fast = averaged_noise(x, 3.0, n_rev, rng=2, realizations=n)
+    assert fast.shape == slow.shape == (n, points)
+    # rounded to 1e-9: of one revolution the power is one value, to rounding
+    for stat in (lambda e: np.sum(e**2, axis=1), lambda e: e[:, 0]):
+        assert scipy.stats.ks_2samp(np.round(stat(slow), 9),
+                                    np.round(stat(fast), 9)).pvalue > 1e-3
+    if n_rev * points > 12:
+        return  # longer records: the naive law below comes too close to tell apart here
+    # the naive law (independent normals of the record's noise power over R) differs
+    sigma = np.sqrt(np.mean(x**2) / 10**0.3 / n_rev)
+    naive = sigma * np.random.default_rng(3).standard_normal((n, points))
+    assert scipy.stats.ks_2samp(np.sum(slow**2, axis=1),
+                                np.sum(naive**2, axis=1)).pvalue < 1e-6
+
+
+def test_averaged_noise_refuses_a_record_of_partial_revolutions():
+    with pytest.raises(ValueError, match="n_revolutions=3"):
+        averaged_noise(np.ones(10), 10.0, 3, rng=0)
+    with pytest.raises(ValueError, match="n_revolutions"):
+        averaged_noise(np.ones(10), 10.0, 0, rng=0)
 
 
 @pytest.mark.parametrize("snr", [np.nan, np.inf, -np.inf])

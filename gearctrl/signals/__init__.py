@@ -50,7 +50,7 @@ from .decomposition import (
 from .envelope import envelope_spectrum
 from .fault_bands import FaultBands, mesh_fault_bands
 from .impulsiveness import KurtogramResult, kurtogram, spectral_kurtosis
-from .noise import SNR_RANGE_DB, add_noise
+from .noise import SNR_RANGE_DB, add_noise, averaged_noise
 from .order_analysis import OrderTrack, RpmOrderMap, order_spectrum, order_track, rpm_order_map
 from .orders import Orders, as_orders
 from .records import RECORD_FORMATS, read_record, write_record
@@ -66,6 +66,7 @@ __all__ = [
     "DecompositionOrders",
     "decomposition_orders",
     "add_noise",
+    "averaged_noise",
     "tsa",
     "tacho_pulses",
     "angle_from_tacho",

@@ -214,10 +214,25 @@ class StudyResult:
     def _select(self, configuration: str, input_speed: float, snr_db: float, indicator: str,
                 level: int, sel_type: str | None) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`values` of filters already checked (``sel_type`` resolved)."""
+        key = (configuration, input_speed, sel_type, snr_db, indicator, level)
+        table = self._tables.get(key)
+        if table is None:
+            table = self._tables[key] = self._table_of(key)
+        # copies: the caller may change them, the next call must not see it
+        return table[0].copy(), table[1].copy()
+
+    @functools.cached_property
+    def _tables(self) -> dict[tuple, tuple[np.ndarray, np.ndarray]]:
+        """The value tables of :meth:`_select`, by selection, as they are first asked for
+        (the report's tables ask for each one several times)."""
+        return {}
+
+    def _table_of(self, key: tuple) -> tuple[np.ndarray, np.ndarray]:
+        """Sizes and values (realisations x sizes) of one selection."""
+        configuration, input_speed, sel_type, snr_db, indicator, level = key
         size_col = self._col("fault_size_m" if self.is_fault_study else "crack_depth_m")
         c_real, c_val = self._col("realization"), self._col("value")
-        sel = self._selections.get(
-            (configuration, input_speed, sel_type, snr_db, indicator, level), [])
+        sel = self._selections.get(key, [])
         if not sel:
             raise ValueError(
                 f"no rows for configuration={configuration!r}, input_speed={input_speed}, "
@@ -404,12 +419,14 @@ class StudyResult:
 
     def groups(self) -> list[tuple[str, float, float, str, int]]:
         """Distinct (configuration, speed, snr, indicator, level) in table order."""
-        c = [self._col(n) for n in ("configuration", "input_speed_hz", "snr_db",
-                                     "indicator", "level")]
-        seen: dict[tuple, None] = {}
-        for r in self.rows:
-            seen.setdefault(tuple(r[i] for i in c), None)
-        return list(seen)
+        return list(self._groups)
+
+    @functools.cached_property
+    def _groups(self) -> tuple[tuple[str, float, float, str, int], ...]:
+        """:meth:`groups`, computed once from the selections (which keep the table's
+        order of first appearance)."""
+        return tuple(dict.fromkeys((cfg, speed, snr, ind, level)
+                                   for cfg, speed, _, snr, ind, level in self._selections))
 
 
 def __dir__() -> list[str]:

@@ -57,7 +57,7 @@ from ..mesh import Crack
 from ..mesh.crack import check_crack_angle
 from ..mesh.faults import check_faults
 from ..mesh.tooth_fault import describe_kinds, is_tooth_fault
-from ..signals import add_noise, tsa
+from ..signals import averaged_noise, tsa
 from ..simulation import check_points_per_revolution, points_per_revolution, steady_revolution
 from .case import Case, as_gearboxes, case_seed_sequence, seed_int
 from .result import FAULT_COLUMNS, StudyResult
@@ -334,18 +334,23 @@ def _run_case(case: Case) -> dict[str, object]:
 def _noisy_features(case: Case, clean_avg: np.ndarray, record: np.ndarray, fs: float,
                     shaft: float) -> dict[str, object]:
     """The indicators of the noise-free average and of every SNR and realisation: the
-    record with noise, averaged on the shaft turning at ``shaft`` [Hz] with
-    ``clean_avg.size`` samples per revolution."""
+    record with noise (:func:`~gearctrl.signals.add_noise`), averaged on the shaft
+    turning at ``shaft`` [Hz] with ``clean_avg.size`` samples per revolution; the
+    average's noise drawn as such (:func:`~gearctrl.signals.averaged_noise`)."""
     o = case.options
     # the case's own stream: independent of the order cases run in and where
     rng = np.random.default_rng(case_seed_sequence(case.to_json(), int(o["seed"])))
     n_real = int(o["realizations"])
     clean = _features(clean_avg[None, :], case)
     values: dict[str, list[list[float]]] = {k: [] for k in clean}
+    # the average of a noisy record is the record's average plus the average of its
+    # noise; the latter is drawn directly, exactly in distribution (averaged_noise), at
+    # a revolution of random numbers per realisation instead of the record's
+    points = clean_avg.size
+    record_avg = tsa(record, fs, shaft, points_per_revolution=points).signal
     for snr in o["snr_db"]:
-        base = np.broadcast_to(record, (n_real, record.size))
-        noisy = add_noise(base, snr, rng=rng, axis=-1)
-        avg = tsa(noisy, fs, shaft, points_per_revolution=clean_avg.size).signal
+        avg = record_avg + averaged_noise(record, snr, record.size // points, rng=rng,
+                                          realizations=n_real)
         feats = _features(avg, case)
         for key in values:
             values[key].append([float(v) for v in np.asarray(feats[key]).reshape(-1)])
