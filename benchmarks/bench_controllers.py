@@ -135,7 +135,8 @@ def main():
                                outputs=["theta1_dot", "M1"], check_unused=False)
     ramp = np.vstack([w1 * np.minimum(1.0, t / 0.3), np.zeros(t.size)])
     res, sec = timed(lambda: gc.input_output_response(run_loop, t, ramp,
-                                                      np.zeros(13), return_states=True), 1)
+                                                      np.zeros(13), return_states=True),
+                     args.repeat)
     top = res.outputs[0].max() / (2 * np.pi)
     print(f"  {'7. run-up from rest to 30 Hz, pinion law, limited PI':58s} {sec:7.3f} s "
           f"(top {top:.1f} Hz; {res.message.split(';')[0]})")

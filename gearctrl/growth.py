@@ -50,6 +50,7 @@ from ._validate import (
     check_integer,
     check_nonnegative,
     check_positive,
+    check_size,
 )
 from .gear import check_pair
 from .gearbox import Gearbox
@@ -427,6 +428,10 @@ _MAX_LOG_SD = 3.0
 """The largest lognormal scatter (SD of the natural log) of ``lives``: a factor e^3 = 20
 per standard deviation, far beyond the 0.3-0.5 of fatigue data; more overflows."""
 
+_LIFE_BYTES = 4096
+"""A lower bound of the memory one life holds (its dense solution and arrays; about
+6 kB pickled on the baseline): what :meth:`ParisLaw.lives` counts before it starts."""
+
 
 @dataclass(frozen=True)
 class ParisLaw:
@@ -661,6 +666,10 @@ class ParisLaw:
         [90, 91, 76]
         """
         n = check_integer("n", n, minimum=1)
+        # the lives are kept: refuse a count whose paths alone would not fit, before
+        # integrating the first (each takes about 0.1 s)
+        check_size("the lives", n, item_bytes=_LIFE_BYTES,
+                   change="draw fewer lives (n), or summarise them in batches")
         c_sd = check_in_range("c_log_sd", c_log_sd, 0.0, _MAX_LOG_SD)
         a_sd = check_in_range("depth_log_sd", depth_log_sd, 0.0, _MAX_LOG_SD)
         if not isinstance(gearbox, Gearbox):

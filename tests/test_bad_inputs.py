@@ -930,3 +930,48 @@ def test_simulation_inputs_are_refused_naming_the_argument(case):
     label, call, kind, named = _simulation_cases()[case]
     with pytest.raises(kind, match=named):
         call()
+
+
+def test_requests_too_long_to_finish_are_refused_before_the_work(monkeypatch):
+    """Counts that cannot finish (1e12 fatigue lives, 1e8 mesh harmonics) are refused
+    before any of the work, with what to pass instead; a sane count still runs."""
+    from gearctrl.growth import ParisLaw
+    from gearctrl.stability import campbell_diagram
+
+    box = gc.baseline()
+
+    def no_life(*args, **kwargs):
+        raise AssertionError("a life was integrated before the count was refused")
+
+    with monkeypatch.context() as m:
+        m.setattr(ParisLaw, "grow", no_life)
+        with pytest.raises(ValueError, match="fewer lives"):
+            ParisLaw().lives(box.replace(motor_torque=250.0), gc.Crack(0.3e-3), 10**12, rng=1)
+
+    class Endless:
+        """1e8 harmonics that must not be read one by one."""
+
+        def __len__(self):
+            return 10**8
+
+        def __iter__(self):
+            raise AssertionError("the harmonics were read before their count was refused")
+
+        __array__ = __getitem__ = __iter__
+
+    with pytest.raises(ValueError, match=r"harmonics=range\(1, 31\)"):
+        campbell_diagram(box, [10.0, 100.0], harmonics=Endless())
+    with pytest.raises(ValueError, match=r"harmonics=range\(1, 31\)"):
+        campbell_diagram(box, [10.0, 100.0], harmonics=range(1, 10**8))
+    assert campbell_diagram(box, [10.0, 100.0], harmonics=range(1, 31)).crossing_speeds_hz.size
+
+
+def test_a_case_reads_in_one_short_line():
+    from gearctrl.study import Case
+
+    options = {f"option_{i}": list(range(20)) for i in range(30)}  # a study's dozens
+    case = Case(gc.configuration(20, 30), gc.Crack(1e-3, tooth=4), options)
+    text = repr(case)
+    assert "\n" not in text and "mappingproxy" not in text and len(text) < 200
+    assert text.startswith("Case(20/30 at 30 Hz, Crack(") and case.key[:12] in text
+    assert repr(Case(gc.configuration(20, 30))).startswith("Case(20/30 at 30 Hz, healthy;")

@@ -352,3 +352,30 @@ def test_window_features_keys_of_the_studies_are_unchanged():
         window_features(x, 19, indicators=["rsm"])
     with pytest.raises(ValueError, match="repeated"):
         window_features(x, 19, indicators=["rms", "rms"])
+
+
+def test_window_features_share_one_difference_signal_and_equal_each_indicator(monkeypatch):
+    """Inside window_features FM4, M6A, M8A and the energy ratio read one difference
+    signal of the average (computed once), and each value equals its own function's
+    bit for bit."""
+    import gearctrl.indicators as ind
+    from gearctrl.indicators import _common, classic, window_features
+
+    rng = np.random.default_rng(4)
+    angle = 2 * np.pi * np.arange(1026) / 1026
+    x = np.cos(19 * angle)[None] + 0.05 * rng.standard_normal((6, 1026))
+    names = ["fm4", "m6a", "m8a", "energy_ratio"]
+    calls = []
+    real = _common.difference_signal
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(_common, "difference_signal", counted)
+    monkeypatch.setattr(classic, "difference_signal", counted)
+    feats = window_features(x, 19, indicators=names)
+    assert len(calls) == 1
+    for name in names:
+        assert np.array_equal(feats[name], getattr(ind, name)(x, Orders(19)))
+    assert len(calls) == 1 + len(names)  # outside window_features: one each

@@ -7,12 +7,18 @@ literature; a signal whose variance is at rounding level is an error, not NaN.
 
 from __future__ import annotations
 
+import contextlib
+import threading
+from collections.abc import Callable, Iterator
+
 import numpy as np
 
 from .._validate import check_axis, check_finite_array, check_signal, power_of_two_scale
 from ..signals import Orders, difference_signal
 
 __all__ = [
+    "shared_signals",
+    "derived",
     "signal",
     "nonzero",
     "central_moments",
@@ -26,13 +32,52 @@ __all__ = [
 _EPS = np.finfo(float).eps
 
 
+_SCOPE = threading.local()
+
+
+@contextlib.contextmanager
+def shared_signals() -> Iterator[None]:
+    """Within the block, indicators of one array object share what they derive from it
+    (:func:`derived`): the checked copy, its difference and regular signals, its
+    wavelet decomposition. :func:`~gearctrl.indicators.window_features` evaluates a
+    dozen indicators of one average, four of them on its difference signal and every
+    DWT level on one decomposition. The array must not change inside the block."""
+    outer = getattr(_SCOPE, "memo", None)
+    if outer is None:
+        _SCOPE.memo = {}
+    try:
+        yield
+    finally:
+        if outer is None:
+            _SCOPE.memo = None
+
+
+def derived(x: object, axis: int, kind: tuple, make: Callable[[np.ndarray, int], object],
+            *, min_length: int = 4) -> tuple[np.ndarray, int, object]:
+    """``(arr, ax, make(arr, ax))``: ``x`` checked (:func:`signal`) and what ``make``
+    derives from it, called once per ``x`` object, axis and ``kind`` (hashable: what
+    is derived and from which options) inside :func:`shared_signals`, at every call
+    outside it."""
+    memo = getattr(_SCOPE, "memo", None)
+    key = (id(x), axis, kind, min_length)
+    if memo is not None:
+        hit = memo.get(key)
+        if hit is not None and hit[0] is x:  # the memo holds x: its id stays its own
+            return hit[1], hit[2], hit[3]
+    arr, ax = signal(x, axis, min_length=min_length)
+    out = make(arr, ax)
+    if memo is not None:
+        memo[key] = (x, arr, ax, out)
+    return arr, ax, out
+
+
 def difference_moment(x: object, order: int, orders: Orders | int, axis: int) -> np.ndarray:
     """Normalised moment of the difference signal of a TSA (FM4, M6A, M8A)."""
-    arr, ax = signal(x, axis, min_length=4)
     # FM4, M6A and M8A (Stewart 1977; Martin 1989) share one recipe: the normalised
     # moment of the difference signal, where a local tooth fault stands out as an
     # impulse once the regular meshing and its first sidebands are removed.
-    d = difference_signal(arr, orders, axis=ax)
+    arr, ax, d = derived(x, axis, ("difference", orders),
+                         lambda a, ax: difference_signal(a, orders, axis=ax))
     return normalised_moment(d, ax, order, source=arr, what="the difference signal")
 
 

@@ -26,6 +26,7 @@ from ..signals import (
 )
 from ._common import (
     central_moments,
+    derived,
     difference_moment,
     nonzero,
     order_amplitudes,
@@ -434,9 +435,10 @@ def energy_ratio(x: object, orders: Orders | int, *, axis: int = -1) -> np.ndarr
     >>> round(float(energy_ratio(x, 19)), 6)
     0.1
     """
-    arr, ax = signal(x, axis, min_length=4)
-    d = difference_signal(arr, orders, axis=ax)
-    y = regular_signal(arr, orders, axis=ax)
+    arr, ax, d = derived(x, axis, ("difference", orders),
+                         lambda a, ax: difference_signal(a, orders, axis=ax))
+    y = derived(x, axis, ("regular", orders),
+                lambda a, ax: regular_signal(a, orders, axis=ax))[2]
     regular = safe_rms(y, ax)
     nonzero(
         "energy_ratio",

@@ -13,6 +13,7 @@ import pywt
 from .._validate import check_integer, check_names, check_signal
 from ..signals import Orders, as_orders, mesh_cycle_window, residual_signal
 from . import registry
+from ._common import shared_signals
 
 __all__ = ["window_features"]
 
@@ -110,19 +111,24 @@ def window_features(
         return mesh_cycle_window(x, n_teeth=opts.n_teeth, tooth=tooth, cycles=cycles)
 
     res_win = window(residual)
-    # in table order, so that the keys come out the same whatever order they were asked in
-    for name, spec in table.items():
-        if name not in wanted:
-            continue
-        if spec.per_level:
-            # Each level is a separate feature: the crack's signature falls in the octave
-            # of its excitation, which depends on the speed and the mesh natural frequency.
-            for level in levels:
-                out[f"{name}@{level}"] = spec.function(
-                    residual, wavelet=wavelet, level=level, window=window
-                )
-        elif spec.scope == "window":
-            out[name] = spec.function(res_win)
-        else:
-            out[name] = spec.function(arr, opts)
+    # the revolution indicators of one average share what they derive from it (FM4,
+    # M6A, M8A and the energy ratio one difference signal)
+    with shared_signals():
+        # in table order, so that the keys come out the same whatever order they were
+        # asked in
+        for name, spec in table.items():
+            if name not in wanted:
+                continue
+            if spec.per_level:
+                # Each level is a separate feature: the crack's signature falls in the
+                # octave of its excitation, which depends on the speed and the mesh
+                # natural frequency.
+                for level in levels:
+                    out[f"{name}@{level}"] = spec.function(
+                        residual, wavelet=wavelet, level=level, window=window
+                    )
+            elif spec.scope == "window":
+                out[name] = spec.function(res_win)
+            else:
+                out[name] = spec.function(arr, opts)
     return out

@@ -110,6 +110,11 @@ class CampbellDiagram:
         return sp[:, None] * self.n_pinion * np.asarray(self.harmonics, float)[None, :]
 
 
+_MAX_HARMONICS = 10_000
+"""Harmonics :func:`campbell_diagram` takes whatever the speed range (more are refused
+unless the range needs them): beyond, the per-element check alone takes seconds."""
+
+
 def campbell_diagram(
     gearbox: Gearbox,
     speeds: Sequence[float],
@@ -173,11 +178,22 @@ def campbell_diagram(
     if sp.min() == sp.max():
         raise ValueError(f"speeds must span a range (its smallest and largest value), got "
                          f"the one speed {sp.min():g} Hz")
+    check_choice("frequencies", frequencies, _FREQUENCIES)
+    modal = modal_analysis(gearbox, k_mesh)
+    # Only harmonics up to f_max / (n1 lo) can reach a natural frequency in the range:
+    # a list far longer than that (range(1, 10**8)) is refused before it is checked
+    # element by element, with the harmonics that matter
+    f_top = float(np.nanmax(np.r_[modal.natural_frequencies_hz, modal.pole_frequencies_hz]))
+    useful = int(f_top / (gearbox.pair.n_pinion * sp.min()))
+    count = len(harmonics) if hasattr(harmonics, "__len__") else None
+    if count is not None and count > max(_MAX_HARMONICS, useful):
+        raise ValueError(
+            f"harmonics holds {count} values; above h = {useful} no mesh harmonic reaches "
+            f"a natural frequency (at most {f_top:.0f} Hz) "
+            f"from {sp.min():g} Hz up: pass harmonics=range(1, {useful + 1})")
     harm = tuple(check_integer("harmonics", h, minimum=1) for h in np.atleast_1d(harmonics))
     if not harm:
         raise ValueError("harmonics must hold at least one mesh harmonic")
-    check_choice("frequencies", frequencies, _FREQUENCIES)
-    modal = modal_analysis(gearbox, k_mesh)
     # Damped pole frequencies sqrt(s1 s2) of the oscillatory modes only: an overdamped
     # mode cannot be resonated. "undamped" takes every elastic mode (the rigid mode 0 is
     # skipped).

@@ -157,6 +157,13 @@ class Case:
         return cls(gearbox_from_dict(data["gearbox"]), crack, dict(data["options"]),
                    faults=faults)
 
+    def __repr__(self) -> str:
+        # one line: the study's options run to dozens of keys, the key names the rest
+        faults = ([self.crack] if self.crack is not None else []) + list(self.faults)
+        what = ", ".join(repr(f) for f in faults) or "healthy"
+        return (f"Case({self.label} at {self.gearbox.input_speed:g} Hz, {what}; "
+                f"{len(self.options)} options, key {self.key[:12]})")
+
     @property
     def key(self) -> str:
         """SHA-256 hex digest of the canonical JSON form (:func:`case_key`)."""

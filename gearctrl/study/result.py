@@ -239,11 +239,12 @@ class StudyResult:
                 f"snr_db={snr_db}, indicator={indicator!r}, level={level}"
                 + (f", fault_type={sel_type!r}" if sel_type is not None else "")
             )
-        depths = np.array(sorted({r[size_col] for r in sel}))
-        n_real = 1 + max(r[c_real] for r in sel)
-        out = np.full((n_real, depths.size), np.nan)
-        for r in sel:
-            out[r[c_real], np.searchsorted(depths, r[size_col])] = r[c_val]
+        sizes = np.fromiter((r[size_col] for r in sel), float, len(sel))
+        real = np.fromiter((r[c_real] for r in sel), np.int64, len(sel))
+        depths = np.unique(sizes)
+        out = np.full((int(real.max()) + 1, depths.size), np.nan)
+        out[real, np.searchsorted(depths, sizes)] = np.fromiter(
+            (r[c_val] for r in sel), float, len(sel))
         return depths, out
 
     def _check_fault_type(self, fault_type: str | None) -> str | None:
