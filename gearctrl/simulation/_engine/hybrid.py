@@ -644,6 +644,11 @@ class SampledLoop:
         kinds, which = np.unique(patterns, axis=0, return_inverse=True)
         for n_kind, pat in enumerate(kinds):
             sel = np.flatnonzero(which.ravel() == n_kind)
+            if not pat.any():
+                # no port due (most time points of a slower controller): the tick is the
+                # identity, and the step alone is the map, exactly
+                T[sel], F[sel] = step[sel], force[sel]
+                continue
             tk, tw, tc = self.tick(tuple(bool(v) for v in pat), mode, k[sel])
             T[sel] = step[sel] @ tk
             F[sel] = np.einsum("jab,jb->ja", step[sel],
