@@ -163,6 +163,28 @@ def test_table_interpolates_to_its_tolerance():
     assert np.max(np.abs(table(k) - direct).max(axis=(0, 1)) / scale) <= 1e-10
 
 
+def test_pieces_of_a_recurring_length_come_from_a_table_as_exact_as_the_direct_ones():
+    """Twenty ramp parts of one length (to rounding) take a table of that length; two
+    pieces of other lengths are exponentiated directly. Each map agrees with the direct
+    product to the tables' tolerance."""
+    from gearctrl.simulation._engine import maps
+    from gearctrl.simulation._engine.system import gearbox_block
+
+    system = gearbox_block(gc.baseline()).vibration()
+    tables = expm.Tables(system.a0, system.a1, (2.0e8, 4.2e8))
+    rng = np.random.default_rng(2)
+    # the same length computed as differences of cut times: equal to ~1e-17 s
+    ends = 0.0317 + 0.41e-6 * np.arange(21)
+    tau = np.r_[np.diff(ends), 0.13e-6, 1.7e-6]
+    assert np.unique(tau[:20]).size > 1  # not equal to the last bit
+    ka, kb = rng.uniform(2.2e8, 4.0e8, (2, tau.size))
+    out = maps._rest_exponentials(system.a0, system.a1, tables, tau, ka, kb)
+    direct = maps._exp(system.a0, system.a1, tau, kb) @ maps._exp(system.a0, system.a1, tau, ka)
+    scale = np.abs(direct).max(axis=(0, 1))
+    assert np.max(np.abs(out - direct).max(axis=(0, 1)) / scale) <= 1e-9
+    assert np.array_equal(out[20:], direct[20:])  # the lengths met once: direct
+
+
 def test_piece_rules():
     """The rules of the piece grid on one interval of 10 us with a 0.1 us tail."""
     cut = pieces.Cuts

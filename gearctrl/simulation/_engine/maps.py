@@ -36,6 +36,10 @@ _SAME_RTOL = 1e-13
 """Stiffness values this close (relative) to the first case's reuse its maps: the maps
 then agree to round-off, far below the tables' 1e-10."""
 
+_TABLE_MIN = 16
+"""Pieces of one length from which a table of that length pays: a table costs 17 to 33
+exponentials to build, a piece two."""
+
 _REPEAT_QUANTUM = 2.0**-36
 """Stiffness values of two intervals this close (relative to the largest) make the same
 map over a period of several revolutions (the round-off of the stiffness at times a
@@ -196,8 +200,7 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
                         [ka_r, kb_r]) / (float(np.abs([ka_r, kb_r]).max()) * _REPEAT_QUANTUM)])
                     first_u, same = _unique_rows(key, 1.0)
                     tau_r, ka_r, kb_r = tau_r[first_u], ka_r[first_u], kb_r[first_u]
-                # ka is applied first (the right factor), as kappas orders them
-                e_r = _exp(a0, a1, tau_r, kb_r) @ _exp(a0, a1, tau_r, ka_r)
+                e_r = _rest_exponentials(a0, a1, tables, tau_r, ka_r, kb_r)
                 e[rest] = e_r if same is None else e_r[same]
             e_pc[sel] = e
         sel = kind[pi] == TAIL
@@ -238,6 +241,35 @@ def _compose_keeping_cuts(e: np.ndarray, group: np.ndarray, rank: np.ndarray,
         partial[slot[keep]] = out[group[keep]]
     ends = pieces.piece_start[pi] + pieces.piece_length[pi]
     return out, (pieces.piece_owner[pi][at_cut], ends[at_cut], partial)
+
+
+def _rest_exponentials(a0: np.ndarray, a1: np.ndarray, tables: Tables, tau: np.ndarray,
+                       ka: np.ndarray, kb: np.ndarray) -> np.ndarray:
+    """The CF4 step maps (n, N, N) of pieces of other lengths than the substep.
+
+    A length met by at least :data:`_TABLE_MIN` pieces (the equal parts a sampled
+    curve's steep ramps are cut into, one ramp per tooth entry at a constant speed) is
+    interpolated from a table of that length: its build (a few dozen exponentials, kept
+    for later passes and simulations) costs less than the pieces' own. Other lengths
+    (the pieces before and after a jump) are exponentiated directly.
+    """
+    out = np.empty((tau.size, *a0.shape))
+    # lengths equal to 1e-12 of themselves share a table of the first one's length:
+    # differences of cut times round at ~1e-17 s, and the map moves by at most the
+    # relative change of its length (x exp(-x) <= 1/e on the decaying modes)
+    _, group = np.unique(np.round(np.log2(tau) * 2.0**40), return_inverse=True)
+    group = group.ravel()
+    counts = np.bincount(group)
+    for g in np.flatnonzero(counts >= _TABLE_MIN):
+        sel = np.flatnonzero(group == g)
+        table = tables.get(float(tau[sel[0]]), ka[sel], kb[sel])
+        # ka is applied first (the right factor), as kappas orders them
+        out[sel] = table(kb[sel]) @ table(ka[sel])
+    direct = np.flatnonzero(counts[group] < _TABLE_MIN)
+    if direct.size:
+        t, a, b = tau[direct], ka[direct], kb[direct]
+        out[direct] = _exp(a0, a1, t, b) @ _exp(a0, a1, t, a)
+    return out
 
 
 def _exp(a0: np.ndarray, a1: np.ndarray, tau: np.ndarray, kappa: np.ndarray) -> np.ndarray:
