@@ -113,13 +113,17 @@ class Blocks:
             starts[:, b + 1] = self.block_maps[:, b] @ starts[:, b]
             if gamma is not None:
                 starts[:, b + 1] += part[b][:, None]
-        out = np.empty((c, nb, length, size, r))
-        z = starts
+        # every case steps by the same base maps: the cases ride as columns of one
+        # state matrix per block, (nb, size, C r), so a step is one batched product of
+        # the blocks' maps rather than one per case and block
+        zc = np.ascontiguousarray(starts.transpose(1, 2, 0, 3)).reshape(nb, size, c * r)
+        steps = np.empty((length, nb, size, c * r))
         for j in range(length):
-            z = self.maps[self.index[:, j]][None] @ z
+            zc = self.maps[self.index[:, j]] @ zc
             if gamma is not None:
-                z = z + g[None, :, j, :, None]
-            out[:, :, j] = z
+                zc = zc + g[:, j, :, None]
+            steps[j] = zc
+        out = steps.reshape(length, nb, size, c, r).transpose(3, 1, 0, 2, 4)
         if self.pair_case.size:
             zo = starts[self.pair_case, self.pair_block]
             for j in range(length):
