@@ -20,7 +20,7 @@ import numpy as np
 from ..indicators import window_features
 from ..mesh import Crack, mesh_stiffness
 from ..presets import configuration
-from ..signals import add_noise, tsa
+from ..signals import averaged_noise, tsa
 from ..simulation import points_per_revolution, steady_revolution
 from .basis import SEED, paper_box
 from .document import Document, Table, fmt
@@ -76,13 +76,14 @@ def crack_model_study(plan: CrackModelPlan = PLAN, *, seed: int | None = None) -
             stiffness[(model, frac)] = float(np.min(k.stiffness / healthy_k.stiffness))
         one_rev = steady_revolution(box, k, ("y1_ddot",), n, 4)[0]
         record = np.tile(one_rev, plan.revolutions)
+        record_avg = tsa(record, fs, box.input_speed, points_per_revolution=n).signal
         depth_index = 0 if frac == 0.0 else 1 + plan.crack_fractions.index(frac)
         for j, snr in enumerate(plan.snr_db):
-            # the noise of a depth and SNR, whatever the crack model: a paired comparison
+            # the noise of a depth and SNR, whatever the crack model: a paired comparison;
+            # the average of the noisy record drawn as the studies draw it
             rng = np.random.default_rng(np.random.SeedSequence([seed, _STREAM, depth_index, j]))
-            noisy = add_noise(np.broadcast_to(record, (plan.realizations, record.size)), snr,
-                              rng=rng, axis=-1)
-            avg = tsa(noisy, fs, box.input_speed, points_per_revolution=n).signal
+            avg = record_avg + averaged_noise(record, snr, plan.revolutions, rng=rng,
+                                              realizations=plan.realizations)
             feats = window_features(avg, pair.n_pinion, indicators=indicators, tooth=0,
                                     cycles=3.0, dwt_levels=[plan.dwt_level])
             for name, v in feats.items():
