@@ -43,9 +43,13 @@ N_CASES = 3
 # settings come from the environment, which pool workers of every start method inherit.
 SCRIPT = textwrap.dedent(
     """
-    import concurrent.futures as cf, json, multiprocessing, os, sys, time
+    import concurrent.futures as cf, json, multiprocessing, os, signal, sys, time
     import gearctrl as gc
     from gearctrl.study import run as study
+
+    # a shell's background job starts with SIGINT ignored, and so would this script:
+    # the test interrupts it, so Python's own handler is put back
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
     MODE, MARKER = os.environ["FAULT_MODE"], os.environ["FAULT_MARKER"]
     real = study._run_case
