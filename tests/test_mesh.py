@@ -382,7 +382,7 @@ def test_tabulated_interpolation_rule_equals_the_rule_at_each_angle():
     rng = np.random.default_rng(3)
     theta = np.concatenate([rng.uniform(-7.0, 20.0, 20000), bps, np.nextafter(bps, 0.0),
                             bps + 2 * np.pi, angle, angle + 1e-12, [0.0, 2 * np.pi]])
-    j0, j1, w = curve._interpolation(angle, bps, theta)
+    j0, j1, w = curve._interpolation(mesh._segments, bps, theta)
     # the rule at each angle directly (after the same snapping onto breakpoints)
     th = np.mod(theta, 2 * np.pi)
     tol = 16.0 * np.spacing(np.maximum(np.abs(theta), 2 * np.pi))
@@ -394,7 +394,5 @@ def test_tabulated_interpolation_rule_equals_the_rule_at_each_angle():
     assert np.array_equal(j0, np.where(single, anchor, r0) % n)
     assert np.array_equal(j1, r1 % n)
     assert np.array_equal(w, np.where(single, 0.0, (th - x0) / np.where(single, 1.0, x1 - x0)))
-    # a curve's own (read-only) arrays are tabulated once; writeable ones never cached
-    assert curve._segments(angle, bps, 2 * np.pi) is curve._segments(angle, bps, 2 * np.pi)
-    loose = angle.copy()
-    assert curve._segments(loose, bps, 2 * np.pi) is not curve._segments(loose, bps, 2 * np.pi)
+    # the (frozen) curve tabulates its rule once
+    assert mesh._segments is mesh._segments

@@ -14,8 +14,6 @@ matplotlib.
 from __future__ import annotations
 
 import math
-import threading
-from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -292,6 +290,17 @@ class MeshStiffness:
 
     # -- evaluation ---------------------------------------------------------------
     @property
+    def _segments(self) -> tuple:
+        """The interpolation rule per stretch between samples and breakpoints
+        (:func:`_segment_table`). The curve is frozen, so the table is too: a simulation
+        evaluates it at tens of thousands of angles per pass."""
+        cache = self.__dict__
+        if "_segment_table" not in cache:
+            cache["_segment_table"] = _segment_table(self.angle, self.breakpoints,
+                                                     self.period)
+        return cache["_segment_table"]
+
+    @property
     def mean(self) -> float:
         """[N/m] Mean stiffness over the revolution (of the piecewise-linear curve).
 
@@ -364,8 +373,7 @@ class MeshStiffness:
         0.78
         """
         theta = check_finite_array("angle", angle)  # refuses complex and ragged input
-        out = _evaluate(self.angle, self.stiffness, self.breakpoints, theta.ravel(),
-                        self.period)
+        out = _evaluate(self, self.stiffness, theta.ravel())
         return out.reshape(theta.shape)[()]
 
     def at_time(self, t: Any, input_speed: float) -> np.ndarray:
@@ -543,47 +551,29 @@ def _segment_rule(
     return j0, j1, anchor, single, ang(j0), ang(j1)
 
 
-_SEGMENTS: OrderedDict = OrderedDict()
-"""Segment tables of recently evaluated curve grids, by the identity of their (read-only)
-arrays: a simulation evaluates the same curve at tens of thousands of points per pass."""
-_SEGMENTS_LOCK = threading.Lock()
-
-
-def _segments(angle: np.ndarray, bps: np.ndarray, period: float) -> tuple:
+def _segment_table(angle: np.ndarray, bps: np.ndarray, period: float) -> tuple:
     """The rule of :func:`_segment_rule` on every stretch between consecutive sample
     angles and breakpoints, where it is constant: the stretches' left ends, and per
-    stretch the two sample indices (wrapped), the left angle and the angle step (0 for
-    a one-sample piece)."""
-    key = (id(angle), id(bps), period)
-    with _SEGMENTS_LOCK:
-        hit = _SEGMENTS.get(key)
-        if hit is not None and hit[0] is angle and hit[1] is bps:
-            _SEGMENTS.move_to_end(key)
-            return hit[2]
+    stretch the two sample indices (wrapped), the left angle, the angle step (0 for a
+    one-sample piece) and whether the piece holds one sample."""
     n = angle.size
     # which sample is the last at or before an angle, and which piece holds it, change
     # only at sample angles and breakpoints: the rule is one per stretch between them
     knots = np.unique(np.concatenate([[0.0], angle, bps]))
     j0, j1, anchor, single, x0, x1 = _segment_rule(angle, bps, knots, period)
-    table = (knots, np.where(single, anchor, j0) % n, j1 % n, x0,
-             np.where(single, 0.0, x1 - x0), single)
-    if angle.flags.writeable or bps.flags.writeable:
-        return table  # arrays that may change are not cached
-    with _SEGMENTS_LOCK:
-        _SEGMENTS[key] = (angle, bps, table)  # holding the arrays keeps their ids theirs
-        if len(_SEGMENTS) > 64:
-            _SEGMENTS.popitem(last=False)
-    return table
+    return (knots, np.where(single, anchor, j0) % n, j1 % n, x0,
+            np.where(single, 0.0, x1 - x0), single)
 
 
 def _interpolation(
-    angle: np.ndarray, bps: np.ndarray, theta: np.ndarray, period: float = _TWO_PI
+    segments: tuple, bps: np.ndarray, theta: np.ndarray, period: float = _TWO_PI
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sample indices and weights of :func:`_evaluate`: ``y[j0] + w (y[j1] - y[j0])``.
 
     They depend on the sample angles and the breakpoints only, so curves sampled alike
-    (a crack sweep) share them. The rule is tabulated per stretch between samples and
-    breakpoints (:func:`_segments`), so an angle costs one search.
+    (a crack sweep) share them. The rule comes tabulated per stretch between samples and
+    breakpoints (``segments``, :attr:`MeshStiffness._segments`), so an angle costs one
+    search.
     """
     th = np.mod(theta, period)
     th = np.where(th >= period, 0.0, th)  # mod can round up to the period
@@ -596,26 +586,23 @@ def _interpolation(
         ext = np.append(bps, bps[0] + period)
         nxt = ext[np.searchsorted(ext, th, side="left")]
         th = np.where(nxt - th <= tol, np.mod(nxt, period), th)
-    knots, j0, j1, x0, dx, single = _segments(angle, bps, period)
+    knots, j0, j1, x0, dx, single = segments
     seg = np.searchsorted(knots, th, side="right") - 1
     # the same operations as the rule at th itself: (th - x0) / (x1 - x0)
-    step = dx[seg]
-    weight = np.where(single[seg], 0.0, (th - x0[seg]) / np.where(single[seg], 1.0, step))
+    one = single[seg]
+    weight = np.where(one, 0.0, (th - x0[seg]) / np.where(one, 1.0, dx[seg]))
     return j0[seg], j1[seg], weight
 
 
-def _evaluate(
-    angle: np.ndarray, values: np.ndarray, bps: np.ndarray, theta: np.ndarray,
-    period: float = _TWO_PI,
-) -> np.ndarray:
+def _evaluate(grid: MeshStiffness, values: np.ndarray, theta: np.ndarray) -> np.ndarray:
     """Periodic piecewise-linear evaluation that never interpolates across a breakpoint.
 
     Between two samples of the query's piece: linear interpolation. Between a breakpoint
     and the nearest sample of the piece: linear extrapolation of the piece's two end
-    samples (constant if the piece holds one sample). ``values`` may carry leading
-    axes (several curves on the same samples).
+    samples (constant if the piece holds one sample). ``values`` sit on the samples of
+    the curve ``grid`` and may carry leading axes (several curves on the same samples).
     """
-    j0, j1, w = _interpolation(angle, bps, theta, period)
+    j0, j1, w = _interpolation(grid._segments, grid.breakpoints, theta, grid.period)
     # Indexing the last axis lets one call evaluate a stack of curves on a shared grid.
     y0 = values[..., j0]
     return y0 + (values[..., j1] - y0) * w
@@ -661,7 +648,7 @@ def stiffness_of_many(meshes: Sequence[MeshStiffness], angle: Any) -> np.ndarray
     for members in groups.values():
         first = meshes[members[0]]
         values = np.stack([meshes[i].stiffness for i in members])
-        out[members] = _evaluate(first.angle, values, first.breakpoints, flat, first.period)
+        out[members] = _evaluate(first, values, flat)
     return out.reshape(len(meshes), *theta.shape)
 
 
