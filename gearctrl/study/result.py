@@ -214,25 +214,10 @@ class StudyResult:
     def _select(self, configuration: str, input_speed: float, snr_db: float, indicator: str,
                 level: int, sel_type: str | None) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`values` of filters already checked (``sel_type`` resolved)."""
-        key = (configuration, input_speed, sel_type, snr_db, indicator, level)
-        table = self._tables.get(key)
-        if table is None:
-            table = self._tables[key] = self._table_of(key)
-        # copies: the caller may change them, the next call must not see it
-        return table[0].copy(), table[1].copy()
-
-    @functools.cached_property
-    def _tables(self) -> dict[tuple, tuple[np.ndarray, np.ndarray]]:
-        """The value tables of :meth:`_select`, by selection, as they are first asked for
-        (the report's tables ask for each one several times)."""
-        return {}
-
-    def _table_of(self, key: tuple) -> tuple[np.ndarray, np.ndarray]:
-        """Sizes and values (realisations x sizes) of one selection."""
-        configuration, input_speed, sel_type, snr_db, indicator, level = key
         size_col = self._col("fault_size_m" if self.is_fault_study else "crack_depth_m")
         c_real, c_val = self._col("realization"), self._col("value")
-        sel = self._selections.get(key, [])
+        sel = self._selections.get(
+            (configuration, input_speed, sel_type, snr_db, indicator, level), [])
         if not sel:
             raise ValueError(
                 f"no rows for configuration={configuration!r}, input_speed={input_speed}, "
