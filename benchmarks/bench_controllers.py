@@ -13,9 +13,9 @@ Cases, 0.5 s at 50 kHz around the cracked baseline (PI crossover 50 rad/s):
 6. the continuous PI with the same limit, switching inside the intervals (against 1);
 7. a run-up from rest to 30 Hz under ``mesh_angle="pinion"`` (ramped reference), against
    LSODA (rtol 1e-7, analytic Jacobian) timed over a short window in the middle of each
-   fifth of the record and scaled to that fifth (its cost per simulated second grows with
-   the speed, so one window at the top speed would overprice the slow start; target
-   >= 300x).
+   fifth of the record and scaled to that fifth (its cost per simulated second varies
+   along the run-up, most on the ramp where the torque limit switches, so one window
+   prices the record only by chance; target >= 300x).
 
 gearctrl's times are the shortest of ``--repeat`` runs (CPU time of this process, which
 the machine's other load disturbs least); LSODA once.
@@ -166,9 +166,9 @@ def main():
                                  solve_ivp_kwargs={"jac": jac, "rtol": 1e-7, "atol": 1e-14})
         return time.process_time() - t0
 
-    # LSODA's cost per simulated second grows with the speed (more tooth entries to
-    # resolve): one window at the middle of each of SEGMENTS equal parts of the record,
-    # each scaled to its part, so that the slow start is not priced at the top speed
+    # LSODA's cost per simulated second varies along the run-up (the ramp with the limit
+    # switching costs it most, the top speed least): one window at the middle of each of
+    # SEGMENTS equal parts of the record, each scaled to its part
     n_win = round(args.window * FS)
     edges = np.linspace(0, t.size - 1, SEGMENTS + 1).round().astype(int)
     costs = []
@@ -176,10 +176,11 @@ def main():
         j0 = min((a + b) // 2, t.size - 1 - n_win)
         costs.append(lsoda_window(j0) * (b - a) / n_win)
     t_lsoda = float(np.sum(costs))
-    speeds = ", ".join(f"{c:.0f}" for c in costs)
+    parts_s = ", ".join(f"{c:.0f}" for c in costs)
     print(f"  LSODA rtol 1e-7 with the analytic Jacobian, {args.window * 1e3:g} ms windows in "
-          f"{SEGMENTS} parts scaled to them ({speeds} s): {t_lsoda:8.1f} s = "
+          f"{SEGMENTS} parts scaled to them ({parts_s} s): {t_lsoda:8.1f} s = "
           f"{t_lsoda / sec:6.0f}x gc (target >= 300x)")
+
 
 if __name__ == "__main__":
     main()

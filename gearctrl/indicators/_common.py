@@ -38,10 +38,10 @@ _SCOPE = threading.local()
 @contextlib.contextmanager
 def shared_signals() -> Iterator[None]:
     """Within the block, indicators of one array object share what they derive from it
-    (:func:`derived`): the checked copy, its difference and regular signals, its
-    wavelet decomposition. :func:`~gearctrl.indicators.window_features` evaluates a
-    dozen indicators of one average, four of them on its difference signal and every
-    DWT level on one decomposition. The array must not change inside the block."""
+    (:func:`derived`): the checked copy, its difference and regular signals.
+    :func:`~gearctrl.indicators.window_features` evaluates a dozen indicators of one
+    average, four of them (FM4, M6A, M8A, the energy ratio) on its difference signal.
+    The array must not change inside the block."""
     outer = getattr(_SCOPE, "memo", None)
     if outer is None:
         _SCOPE.memo = {}
