@@ -406,6 +406,18 @@ def test_the_readme_points_to_the_one_module_table():
     assert "docs/architecture.md" in readme
 
 
+def test_the_readme_names_every_top_level_module_once():
+    """The README's glance at the package: each public top-level module or package,
+    once, and nothing else (the module-level table stays in docs/architecture.md)."""
+    readme = (PACKAGE.parent / "README.md").read_text()
+    names = re.findall(r"^\| `([a-z]\w*)` \|", readme, flags=re.MULTILINE)
+    top = {m.split(".")[1] for m in package_sources()
+           if m.count(".") >= 1 and not m.split(".")[1].startswith("_")}
+    assert len(names) == len(set(names)), "the README names a module twice"
+    assert set(names) == top, (f"missing {sorted(top - set(names))}, "
+                               f"stale {sorted(set(names) - top)}")
+
+
 # -- public namespaces -----------------------------------------------------------------
 def _public_modules() -> list[str]:
     """Every module a user can import: no private segment, no ``__main__``."""
