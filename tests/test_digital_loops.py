@@ -348,6 +348,31 @@ def test_run_up_from_rest_and_back_under_the_pinion_law(box, cracked):
     assert err.max() <= 1e-6, err
 
 
+def test_coarse_early_passes_leave_the_pinion_law_unchanged(box, cracked, monkeypatch):
+    """The pinion-angle passes far from the end take coarse substeps. The pass that ends
+    the iteration is exact, and its schedule comes from angles ~1e-10 rad from the
+    all-exact iteration's: the accelerations agree to 2.3e-8 of their maximum (an angle
+    off by the whole ANGLE_TOL, 1e-9 rad, moves them by ~3e-7). Every pass coarse
+    misses by 6.5e-7."""
+    from gearctrl.simulation._engine import laws
+
+    kp, ki = _gains(box)
+    pi = ct.ss(0, 1, ki, kp, inputs="e", outputs="M1", states="xi", name="pi")
+    loop = ct.interconnect([box.ltv(cracked, mesh_angle="pinion"), pi, _error()],
+                           inputs=["w_ref", "M2"], outputs=["y1_ddot", "delta", "M1"],
+                           check_unused=False)
+    t = np.arange(2000) / FS
+    w_ref = 2 * np.pi * box.input_speed * np.minimum(1.0, t / 0.03)  # a ramp from rest
+    u = np.vstack([w_ref, np.zeros(t.size)])
+    res = gc.input_output_response(loop, t, u, np.zeros(13))
+    assert "on coarse substeps" in res.message
+    monkeypatch.setattr(laws, "COARSE_FACTOR", 1)  # every pass at the record's substeps
+    ref = gc.input_output_response(loop, t, u, np.zeros(13))
+    assert "coarse" not in ref.message
+    err = np.abs(res.outputs - ref.outputs).max(axis=1) / np.abs(ref.outputs).max(axis=1)
+    assert err.max() <= 1e-7, err
+
+
 def test_nominal_law_warns_when_the_pinion_leaves_its_speed(box, cracked):
     t = np.arange(100) / FS
     with pytest.warns(gc.MeshAngleWarning, match="mesh_angle='pinion'"):

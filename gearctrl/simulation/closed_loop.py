@@ -184,6 +184,7 @@ class _PortedLoop:
         self.xd = np.zeros((w.shape[1], ports.n_xd))
         self.start = 0  # index of the first time point of the next propagate
         self.changing = np.any(np.diff(w, axis=1) != 0.0, axis=1)
+        self.present = np.any(w != 0.0, axis=1)
         self.switches = np.empty(0)
 
     def stepper_of(self, template: Stepper):
@@ -202,7 +203,8 @@ class _PortedLoop:
         j0 = self.start
         if self.ports.sampled:
             modes = Modes(self.system, replace(self.ports, switching=()),
-                          self.stepper_of(stepper), t, schedule, period, self.changing)
+                          self.stepper_of(stepper), t, schedule, period, self.changing,
+                          self.present)
             loop = SampledLoop(modes, self.ports, t, w, offset=j0)
             held0 = self.p[j0 - 1] if j0 > 0 else np.zeros(self.n_p)
             xd0 = self.xd[j0] if j0 > 0 else self.xd0
@@ -210,7 +212,7 @@ class _PortedLoop:
             self.last = (held, S[:, n_z:n_z + self.ports.n_xd], np.empty(0))
             return S[:, :n_z], CutStates.none(n_z)
         modes = Modes(self.system, self.ports, self.stepper_of(stepper), t, schedule, period,
-                      self.changing)
+                      self.changing, self.present)
         z, keys, mode_at, switches = run_switching(modes, t, w, z0)
         loop = SwitchingLoop(modes, t, w)
         p = np.zeros((t.size, self.n_p))

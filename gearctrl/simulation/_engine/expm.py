@@ -32,6 +32,12 @@ INTERP_TOL = 1e-10
 """Relative accuracy demanded of the interpolated exponentials (checked at build time;
 the batched exponential of these stiff matrices reproduces itself to about 1e-12)."""
 
+_FIRST_NODES = 5
+"""Chebyshev points a table starts from, doubling to 9, 17, ... until it meets
+:data:`INTERP_TOL`. Over a mesh's stiffness range a substep's exponential is so nearly
+polynomial that five points already reach round-off (4e-13 on the baseline's tables);
+every interpolated exponential costs a product with as many rows of the table."""
+
 
 def cheb_weights(x: np.ndarray, nodes: np.ndarray) -> np.ndarray:
     """Barycentric Lagrange basis (len(x), len(nodes)) on Chebyshev points of the 2nd kind."""
@@ -76,7 +82,7 @@ class ExpTable:
         # start small and double: n -> 2n - 1 keeps the old nodes (Chebyshev points of the
         # second kind nest), and the interleaved midpoints are an independent check of
         # the interpolant, so the error is measured, not assumed
-        n = 9
+        n = _FIRST_NODES
         while True:
             j = np.arange(n)
             # Ascending order of the nodes on [-1, 1]; they map linearly onto [lo, hi].

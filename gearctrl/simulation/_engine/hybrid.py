@@ -196,19 +196,21 @@ class Modes:
     A closed mode's inputs are ``[w, p, 1]`` (external, the ports' outputs, the constant
     one of the segments' offsets), and its maps are returned on that full layout,
     followed by the slopes of ``w``: rows ``z``, columns ``[z, w, p, 1, slope]``. Only
-    the inputs that reach the state (a nonzero column of ``b``) are stepped, and only
-    the external ones that ``changing`` marks get a slope: the others cost every
+    the inputs that reach the state (a nonzero column of ``b``) and, of the external
+    ones, those that ``present`` marks (not zero throughout) are stepped, and only the
+    external ones that ``changing`` marks get a slope: the others cost every
     exponential its size for nothing. ``stepper_of(system, active, ramp)``: the stepper
     of a closed mode on its augmented state ``[z, u[active], slope[ramp]]``.
     """
 
     def __init__(self, system: AffineSystem, ports: Ports, stepper_of, t: np.ndarray,
                  schedule: object, period: tuple[int, int] | None,
-                 changing: np.ndarray | None = None):
+                 changing: np.ndarray | None = None, present: np.ndarray | None = None):
         self.system, self.ports, self.stepper_of = system, ports, stepper_of
         self.t, self.schedule, self.period = t, schedule, period
         self.n_w, self.n_in = ports.n_w, system.b.shape[1] + 1
         self.changing = np.ones(self.n_w, bool) if changing is None else np.asarray(changing)
+        self.present = np.ones(self.n_w, bool) if present is None else np.asarray(present)
         self._entries: dict = {}
 
     def closed(self, key: tuple) -> AffineSystem:
@@ -223,7 +225,9 @@ class Modes:
         entry = self._entries[key]
         if "stepper" not in entry and self.stepper_of is not None:
             b = entry["system"].b
-            active = np.flatnonzero(np.any(b != 0.0, axis=0))
+            reach = np.any(b != 0.0, axis=0)
+            reach[:self.n_w] &= self.present  # an input zero throughout adds nothing
+            active = np.flatnonzero(reach)
             ramp = active[(active < self.n_w) & self.changing[np.minimum(active, self.n_w - 1)]]
             entry["active"], entry["ramp"] = active, ramp
             entry["stepper"] = self.stepper_of(entry["system"], active, ramp)

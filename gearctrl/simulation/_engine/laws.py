@@ -15,7 +15,10 @@ law is a new entry: a stiffness for a state, and a solve on the engine.
   than :data:`ANGLE_TOL`. The rigid rotation does not depend on ``k`` and the
   vibration angle only weakly, so this converges in a few passes. The last change,
   not a prediction from the convergence rate, bounds the error: the last pass's
-  stiffness came from the pass before.
+  stiffness came from the pass before. The passes far from the end take coarse
+  substeps (:data:`COARSE_FACTOR`): they only build the next pass's schedule, and the
+  test that ends the iteration compares an exact pass with the pass that built its
+  schedule, however that one was stepped.
 """
 
 from __future__ import annotations
@@ -32,8 +35,8 @@ from .schedule import Constant, Nominal
 from .stepper import Stepper
 from .system import AffineSystem, Augmented
 
-__all__ = ["ANGLE_TOL", "MAX_PASSES", "LoopProblem", "LoopSolution", "MeshAngleLaw",
-           "MESH_ANGLE_LAWS", "mesh_angle_law"]
+__all__ = ["ANGLE_TOL", "MAX_PASSES", "COARSE_FACTOR", "COARSE_UNTIL", "LoopProblem",
+           "LoopSolution", "MeshAngleLaw", "MESH_ANGLE_LAWS", "mesh_angle_law"]
 
 ANGLE_TOL = 1e-9
 """[rad] The pinion-angle iteration stops once no sample moves by more than this: the
@@ -41,6 +44,20 @@ stiffness then moves by < 1e-8 of itself, while rounding alone leaves ~1e-12 of 
 angle. Further passes only wander at that rounding floor."""
 
 MAX_PASSES = 30
+
+COARSE_FACTOR = 8
+"""Substeps of the early pinion-angle passes, as a multiple of the record's (at most one
+per interval). The angle integrates the accelerations twice, so a coarse step that moves
+the accelerations by 1e-3 of their maximum moves the angle by ~1e-10 rad (0.8e-10 on
+the baseline run-up at 50 kHz), below :data:`ANGLE_TOL`: the exact pass that follows
+the coarse ones usually ends the iteration. A coarse pass that falls short costs one
+exact pass more, never accuracy."""
+
+COARSE_UNTIL = 1e-7
+"""[rad] Passes stay coarse while the angle changes by more than this. After a smaller
+change the angles lie off the iteration's end by about 1e-3 of it (the contraction per
+pass) plus the coarse error, both below :data:`ANGLE_TOL`: one exact pass then usually
+ends the iteration."""
 
 
 @dataclass(frozen=True)
@@ -158,21 +175,29 @@ def _solve_pinion(problem: LoopProblem, stepper_at: StepperAt) -> LoopSolution:
     top = float(np.max(np.abs(z @ system.theta1_dot))) / (2 * math.pi)  # [Hz]
     if top > box.input_speed:
         stepper, aug = stepper_at(top)
+    coarse = stepper.with_substep(COARSE_FACTOR * stepper.substep)
+    if coarse.substeps == stepper.substeps:  # already one substep per interval
+        coarse = stepper
     changes = [math.inf]  # of the pinion angle [rad], pass by pass
-    while changes[-1] > ANGLE_TOL:
+    n_coarse = 0
+    exact = False  # whether the last pass took the record's substeps
+    while not (exact and changes[-1] <= ANGLE_TOL):
         if len(changes) > MAX_PASSES:
             raise RuntimeError(
                 f"the pinion-angle iteration did not converge in {MAX_PASSES} passes "
                 f"(last change {changes[-1]:.3g} rad)")
+        exact = exact or coarse is stepper or changes[-1] <= COARSE_UNTIL
+        n_coarse += not exact
         u_start, u_end = problem.interval_inputs(z)
         schedule = pinion_schedule(problem.open_system, mesh, t, u_start, u_end, z, cuts)
-        z_new, cuts = problem.propagate(stepper, aug, t, w, z0, schedule, None,
-                                        keep_cuts=True)
+        z_new, cuts = problem.propagate(stepper if exact else coarse, aug, t, w, z0,
+                                        schedule, None, keep_cuts=True)
         changes.append(float(np.max(np.abs((z_new - z) @ system.theta1))))
         z = z_new
     changes = changes[1:]
+    early = f", the first {n_coarse} on coarse substeps" if n_coarse else ""
     message = (f"pinion angle converged in {len(changes)} passes after the mean-stiffness "
-               f"pass (changes {', '.join(f'{c:.2g}' for c in changes)} rad)")
+               f"pass{early} (changes {', '.join(f'{c:.2g}' for c in changes)} rad)")
     return LoopSolution(z, mesh(z @ system.theta1), stepper, aug, schedule, message)
 
 
