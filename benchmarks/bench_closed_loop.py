@@ -18,7 +18,10 @@ gc.input_output_response and gc.simulate are timed as the shortest of ``--repeat
 substeps half as long), and the loop is also timed without it. Errors are shares of
 the record's acceleration maximum, as the accuracy targets are stated.
 
-Run: ``python benchmarks/bench_closed_loop.py [--window 0.004] [--rtol 1e-7] [--repeat 3]``.
+Run: ``python benchmarks/bench_closed_loop.py [--window 0.004] [--rtol 1e-7] [--repeat 3]``;
+``--case controllers`` runs the real-controller cases instead (digital PI, load steps,
+anti-windup on a limited motor, a run-up from rest against LSODA), which
+``benchmarks/bench_controllers.py`` holds.
 """
 
 import argparse
@@ -143,10 +146,17 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--window", type=float, default=0.004, help="[s] LSODA window")
     parser.add_argument("--rtol", type=float, default=1e-7, help="LSODA rtol")
-    parser.add_argument("--case", choices=["both", "nominal", "pinion"], default="both")
+    parser.add_argument("--case", choices=["both", "nominal", "pinion", "controllers"],
+                        default="both",
+                        help="controllers: the real-controller cases (bench_controllers.py)")
     parser.add_argument("--repeat", type=int, default=3,
                         help="runs of gc and of simulate; the shortest time is printed")
     args = parser.parse_args()
+    if args.case == "controllers":
+        import bench_controllers  # beside this file
+
+        bench_controllers.main(["--repeat", str(args.repeat)])
+        return
     if args.case in ("both", "nominal"):
         case("PI speed loop", "nominal", False, args.window, args.rtol, args.repeat)
     if args.case in ("both", "pinion"):

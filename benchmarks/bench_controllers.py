@@ -60,11 +60,11 @@ def parts(box):
     return kp, ki, error
 
 
-def main():
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--window", type=float, default=0.01, help="[s] LSODA windows")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     warnings.simplefilter("ignore", UserWarning)  # python-control's unused signals
     print("gearctrl controller benchmark")
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
