@@ -95,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     rep.add_argument("--out", default="reproduce_out", help="output folder (default: %(default)s)")
     rep.add_argument("--quick", action="store_true", help="coarse grids, few realisations")
     rep.add_argument("--jobs", type=int, default=_cores(),
-                     help="worker processes for the studies (default: the cores this "
+                     help="worker processes for the studies and figures (default: the cores this "
                      "process may use, %(default)s; the results do not depend on it)")
     rep.add_argument("--no-progress", action="store_true",
                      help="no section lines and no progress bars")

@@ -88,3 +88,40 @@ def test_python_dash_m_entry_point():
     proc = subprocess.run([sys.executable, "-m", "gearctrl", "--help"], capture_output=True,
                           text=True, check=True)
     assert "reproduce" in proc.stdout
+
+
+def _figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.semilogx([1.0, 10.0, 100.0], [0.0, 1.0, 0.5], label="k")
+    ax.set_xlabel("f [Hz]")
+    ax.legend()
+    return fig
+
+
+def test_figures_drawn_by_workers_are_the_same_bytes(tmp_path):
+    """A worker draws the pickled figure to the bytes this process would; the
+    document writes a figure once its bytes are there, and write() waits for them."""
+    import concurrent.futures as cf
+
+    from gearctrl.report.document import Document, png, png_in
+
+    here = png(_figure())
+    with cf.ProcessPoolExecutor(max_workers=1) as pool:
+        drawn = png_in(pool)(_figure())
+        assert isinstance(drawn, cf.Future) and drawn.result() == here
+    doc = Document("t")
+    pending = cf.Future()  # a figure still being drawn
+    doc.figure("late", pending, "a late figure")
+    doc.figure("now", here, "a figure")
+    first = doc.flush(tmp_path)
+    assert [p.name for p in first] == ["now.png"] and not (tmp_path / "late.png").exists()
+    pending.set_result(b"late bytes")
+    paths = doc.write(tmp_path)
+    assert (tmp_path / "late.png").read_bytes() == b"late bytes"
+    assert {p.name for p in paths} >= {"now.png", "late.png", "report.md", "report.html"}
+    assert (tmp_path / "report.html").read_text().count("data:image/png;base64,") == 2

@@ -16,7 +16,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["Document", "Table", "fmt", "png", "atomic_write", "check_writable"]
+__all__ = ["Document", "Table", "fmt", "png", "png_in", "atomic_write", "check_writable"]
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes | str) -> Path:
@@ -113,6 +113,36 @@ def png(fig) -> bytes:
     return buf.getvalue()
 
 
+def _render(pickled: bytes) -> bytes:
+    """:func:`png` of a pickled figure, in a worker process."""
+    import pickle
+
+    import matplotlib
+
+    matplotlib.use("Agg")  # a spawned worker starts without the report's backend
+    return png(pickle.loads(pickled))
+
+
+def png_in(executor):
+    """:func:`png` that renders in ``executor``'s workers: returns a future of the
+    bytes, which :class:`Document` waits for when it writes the figure.
+
+    Drawing a figure (text layout above all) takes 0.2-1.6 s; the report's sections
+    compute on while the workers draw. The figure travels pickled (matplotlib's own
+    pickling), so the bytes are those :func:`png` gives in this process.
+    """
+    import pickle
+
+    import matplotlib.pyplot as plt
+
+    def render(fig):
+        pickled = pickle.dumps(fig)
+        plt.close(fig)
+        return executor.submit(_render, pickled)
+
+    return render
+
+
 def _csv_cell(value: object) -> str:
     """A CSV cell: a number in full (round-trip) precision, None empty, text as is."""
     if value is None:
@@ -184,6 +214,7 @@ class Document:
     blocks: list[tuple[str, object]] = field(default_factory=list)
     _flushed: int = field(default=0, repr=False, compare=False)
     _written: list[Path] = field(default_factory=list, repr=False, compare=False)
+    _pending: list[int] = field(default_factory=list, repr=False, compare=False)
 
     def heading(self, text: str, level: int = 2) -> None:
         self.blocks.append(("heading", (level, text)))
@@ -197,8 +228,20 @@ class Document:
     def table(self, table: Table) -> None:
         self.blocks.append(("table", table))
 
-    def figure(self, name: str, png: bytes, caption: str) -> None:
+    def figure(self, name: str, png: object, caption: str) -> None:
+        """A figure: its PNG bytes, or a future of them (:func:`png_in`)."""
         self.blocks.append(("figure", (name, png, caption)))
+
+    def _png(self, index: int, wait: bool) -> bytes | None:
+        """The bytes of the figure block ``index``, kept once known; None if they are
+        still being drawn and ``wait`` is false."""
+        name, png, caption = self.blocks[index][1]
+        if hasattr(png, "result"):
+            if not (wait or png.done()):
+                return None
+            png = png.result()
+            self.blocks[index] = ("figure", (name, png, caption))
+        return png
 
     @property
     def tables(self) -> list[Table]:
@@ -247,7 +290,7 @@ class Document:
                 parts.append(block.to_html())
             elif kind == "figure":
                 name, png, caption = block
-                data = base64.b64encode(png).decode()
+                data = base64.b64encode(png).decode()  # (write() waits for every figure)
                 parts.append(
                     f"<figure><img alt='{html.escape(name)}' src='data:image/png;base64,{data}'>"
                     f"<figcaption>{html.escape(caption)}</figcaption></figure>"
@@ -255,22 +298,28 @@ class Document:
         parts.append("</body></html>")
         return "\n".join(parts)
 
-    def flush(self, out_dir: str | Path) -> list[Path]:
+    def flush(self, out_dir: str | Path, *, wait: bool = False) -> list[Path]:
         """Write the CSVs and PNGs of the blocks added since the last flush (atomically).
 
         Called at the end of each section of the report, so an interrupted run leaves
-        whole files of the sections it finished.
+        whole files of the sections it finished. A figure still being drawn
+        (:func:`png_in`) is written by a later flush, or by this one with ``wait``.
         """
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         written = []
-        for kind, block in self.blocks[self._flushed:]:
+        for i in range(self._flushed, len(self.blocks)):
+            kind, block = self.blocks[i]
             if kind == "table":
                 written.append(atomic_write(out / f"{block.name}.csv", block.to_csv()))
-            elif kind == "figure":
-                name, png, _ = block
-                written.append(atomic_write(out / f"{name}.png", png))
+            elif kind == "figure" and i not in self._pending:
+                self._pending.append(i)
         self._flushed = len(self.blocks)
+        for i in list(self._pending):
+            png = self._png(i, wait)
+            if png is not None:
+                written.append(atomic_write(out / f"{self.blocks[i][1][0]}.png", png))
+                self._pending.remove(i)
         self._written += written
         return written
 
@@ -281,7 +330,7 @@ class Document:
         the document, those of earlier :meth:`flush` calls included.
         """
         out = Path(out_dir)
-        self.flush(out)
+        self.flush(out, wait=True)
         for name, text in (("report.md", self.to_markdown()), ("report.html", self.to_html())):
             self._written.append(atomic_write(out / name, text))
         return list(self._written)

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import crack_model_section, fault_section, study_section
 from .basis import MESH_MODEL_NOTE, PAPER_MESH_MODEL, SEED, crack_depth_note, paper_box
-from .document import Document, Table, atomic_write, check_writable, fmt
+from .document import Document, Table, atomic_write, check_writable, fmt, png_in
 from .document import png as _png
 
 __all__ = ["reproduce", "PAPER_TABLE3", "SECTIONS"]
@@ -34,7 +34,7 @@ PAPER_DAMPING = (0.012, 4.0404e-4)
 """Damping ratios the paper gives for its second mode: Section 4 and Table 4."""
 
 
-def section_natural_frequencies(doc: Document, *, quick: bool) -> None:
+def section_natural_frequencies(doc: Document, *, quick: bool, png: Callable = _png) -> None:
     """Table 3: natural frequencies, ours beside the paper's."""
     import matplotlib.pyplot as plt
 
@@ -129,10 +129,10 @@ def section_natural_frequencies(doc: Document, *, quick: bool) -> None:
     fig, ax = plt.subplots(figsize=(7, 3.5))
     plot.mode_shapes_plot(res_b, ax=ax)
     ax.set_title("Baseline mode shapes (modes 1-3)")
-    doc.figure("fig2_mode_shapes", _png(fig), "Mode shapes of the first three elastic modes.")
+    doc.figure("fig2_mode_shapes", png(fig), "Mode shapes of the first three elastic modes.")
 
 
-def section_frf(doc: Document, *, quick: bool) -> None:
+def section_frf(doc: Document, *, quick: bool, png: Callable = _png) -> None:
     """Figures 4-9: receptance and phase, mobility, accelerance, Nyquist per mode."""
     import matplotlib.pyplot as plt
 
@@ -153,7 +153,7 @@ def section_frf(doc: Document, *, quick: bool) -> None:
         h11 = frf(box, w, input="F1", output="y1", kind=kind)
         h22 = frf(box, w, input="F2", output="y2", kind=kind)
         plot.frf_plot(h11, h22, axes=axes)
-        doc.figure(name, _png(fig), f"Baseline {kind} (magnitude in dB, phase).")
+        doc.figure(name, png(fig), f"Baseline {kind} (magnitude in dB, phase).")
     # lateral modes: the two with the largest share of kinetic energy in y1 and y2
     phi, mass = res.mode_shapes, box.mass_matrix().diagonal()
     share = (mass[:2, None] * phi[:2] ** 2).sum(axis=0)
@@ -167,13 +167,13 @@ def section_frf(doc: Document, *, quick: bool) -> None:
         ax.set_title(f"mode {mode}: {res.natural_frequencies_hz[mode]:.0f} Hz")
         doc.figure(
             f"fig{7 + j}_nyquist_mode{mode}",
-            _png(fig),
+            png(fig),
             f"Nyquist plot (mobility y1/F1) around lateral mode {mode}, "
             f"0.5-1.5 x {res.natural_frequencies_hz[mode]:.0f} Hz.",
         )
 
 
-def section_mesh_stiffness(doc: Document, *, quick: bool) -> None:
+def section_mesh_stiffness(doc: Document, *, quick: bool, png: Callable = _png) -> None:
     """The mesh stiffness of the healthy and the cracked baseline pair."""
     import matplotlib.pyplot as plt
 
@@ -219,12 +219,12 @@ def section_mesh_stiffness(doc: Document, *, quick: bool) -> None:
     fig, ax = plt.subplots(figsize=(8, 3.5))
     plot.mesh_stiffness_plot(healthy, *cracked, ax=ax,
                         labels=["healthy"] + [f"crack {f:g} q1" for f in fractions])
-    doc.figure("fig_mesh_stiffness", _png(fig),
+    doc.figure("fig_mesh_stiffness", png(fig),
                "Mesh stiffness over one pinion revolution; shaded: the cracked tooth in "
                "contact.")
 
 
-def section_peak_picking(doc: Document, *, quick: bool) -> None:
+def section_peak_picking(doc: Document, *, quick: bool, png: Callable = _png) -> None:
     """Table 4 and Fig. 3: peak picking on the baseline FRFs."""
     import matplotlib.pyplot as plt
 
@@ -283,7 +283,7 @@ def section_peak_picking(doc: Document, *, quick: bool) -> None:
         ]
         fig, ax = plt.subplots(figsize=(6, 3.5))
         plot.peak_picking_plot(pp, ax=ax)
-        doc.figure("fig3_peak_picking", _png(fig),
+        doc.figure("fig3_peak_picking", png(fig),
                    f"Peak picking on the receptance delta/F1 around {fr:.0f} Hz.")
     doc.table(Table("table4_peak_picking",
                     ("quantity", "paper", "peak picking", "circle fit", "eigenvalues"),
@@ -303,7 +303,7 @@ def section_peak_picking(doc: Document, *, quick: bool) -> None:
     ])
 
 
-def section_itd(doc: Document, *, quick: bool) -> None:
+def section_itd(doc: Document, *, quick: bool, png: Callable = _png) -> None:
     """Fig. 10 and the ITD frequencies: free response from a unit y1 displacement."""
     import control as ct
 
@@ -375,7 +375,7 @@ def section_itd(doc: Document, *, quick: bool) -> None:
         + " in our model.",
     ])
     fig = plot.free_response_plot(free, outputs=["y1", "y2"]).figure
-    doc.figure("fig10_free_response", _png(fig),
+    doc.figure("fig10_free_response", png(fig),
                "Free response to a unit y1 displacement: displacement, velocity, acceleration.")
 
 
@@ -457,7 +457,8 @@ def reproduce(
     quick : bool
         Coarser grids and fewer realisations (for tests and a first look).
     jobs : int
-        Worker processes for the studies (1 = serial).
+        Worker processes for the studies, which also draw the figures while the
+        sections compute on (1 = serial; the files do not depend on it).
     progress : bool
         Print a line per section on stderr and show a labelled progress bar per study
         (on a terminal).
@@ -514,31 +515,32 @@ def reproduce(
     # have no natural progress bar (the studies add their own labelled bars)
     study_sections = _study_sections()
     n_sections = len(SECTIONS) + len(study_sections)
-    for i, section in enumerate(SECTIONS, start=1):
-        _announce(i, n_sections, section, progress)
-        section(doc, quick=quick)
-        doc.flush(out)  # whole files of every finished section
-
     # the studies keep their finished cases beside the report: a rerun after Ctrl-C
     # computes only the missing ones (quick and default cases have different keys), and
     # the fault study takes the healthy and root-crack cases of Tables 5-6 from it
     store = out / STORE_NAME
 
-    def studies(executor) -> None:
+    def sections(executor) -> list[Path]:
+        # with workers, they also draw the figures while this process computes on
+        render = _png if executor is None else png_in(executor)
+        for i, section in enumerate(SECTIONS, start=1):
+            _announce(i, n_sections, section, progress)
+            section(doc, quick=quick, png=render)
+            doc.flush(out)  # whole files of every finished section
         for i, section in enumerate(study_sections, start=len(SECTIONS) + 1):
             _announce(i, n_sections, section, progress)
-            section(doc, quick=quick, executor=executor, png=_png, progress=progress,
+            section(doc, quick=quick, executor=executor, png=render, progress=progress,
                     store=store)
             doc.flush(out)
+        return doc.write(out)
 
     if jobs > 1:
         import concurrent.futures as cf
 
         with cf.ProcessPoolExecutor(max_workers=jobs) as pool:
-            studies(pool)
+            paths = sections(pool)
     else:
-        studies(None)
-    paths = doc.write(out)
+        paths = sections(None)
     names = sorted({p.name for p in paths})
     # files of an earlier run (say, a default run before this quick one) that this run
     # does not write would be mixed into its output: the old manifest says which
