@@ -444,8 +444,9 @@ def reproduce(
 
     Writes ``report.md``, ``report.html`` (figures embedded), one CSV per table and one
     PNG per figure, and returns the paths written. The folder is checked to be
-    writable before any work; every file is written atomically, the tables and figures
-    at the end of their section; the studies keep their finished cases in
+    writable before any work; every file is written atomically, the tables at the end
+    of their section, the figures then too (or, drawn by workers, at the first section
+    end after they are drawn); the studies keep their finished cases in
     ``studies.sqlite`` there, so a rerun after an interruption resumes; and
     ``manifest.json``, written last, states the run mode, the gearctrl version, the
     tooth model and the files of this run (files of an earlier run that this one does
