@@ -376,7 +376,7 @@ def test_reproduce_into_an_unwritable_folder_fails_before_any_work(tmp_path, mon
 
 
 def test_ctrl_c_prints_one_line_and_exits_130(tmp_path, monkeypatch, capsys):
-    def interrupted(doc, *, quick):
+    def interrupted(doc, *, quick, png):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(paper, "SECTIONS", (interrupted,))
@@ -390,7 +390,7 @@ def test_ctrl_c_prints_one_line_and_exits_130(tmp_path, monkeypatch, capsys):
 
 
 def test_reproduce_keeps_a_store_a_manifest_and_no_stale_files(tmp_path, monkeypatch):
-    def tiny(doc, *, quick):
+    def tiny(doc, *, quick, png):
         doc.heading("one")
         doc.table(document.Table("t1", ("a",), (("1",),)))
 
