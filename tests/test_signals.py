@@ -77,7 +77,6 @@ def test_add_noise_is_gaussian_white():
     assert abs(lag1) < 5 / math.sqrt(noise.size)
 
 
-
 def _tsa_of_noise_drawn_whole(x, snr, n_rev, rng, n):
     """The average over revolutions of add_noise's noise: the slow way."""
     noisy = add_noise(np.broadcast_to(x, (n, x.size)), snr, rng=rng)

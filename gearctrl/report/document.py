@@ -312,7 +312,7 @@ class Document:
             kind, block = self.blocks[i]
             if kind == "table":
                 written.append(atomic_write(out / f"{block.name}.csv", block.to_csv()))
-            elif kind == "figure" and i not in self._pending:
+            elif kind == "figure":
                 self._pending.append(i)
         self._flushed = len(self.blocks)
         for i in list(self._pending):
