@@ -401,8 +401,11 @@ def test_module_tables_list_every_module_once():
 
 
 def test_the_readme_points_to_the_one_module_table():
+    """The README names the top-level modules and packages only (checked below): no
+    module inside a package, whose one table is docs/architecture.md's."""
     readme = (PACKAGE.parent / "README.md").read_text()
-    assert not _documented_modules(PACKAGE.parent / "README.md"), "README copies the table"
+    inner = [m for m in _documented_modules(PACKAGE.parent / "README.md") if m.count(".") > 1]
+    assert not inner, f"README copies the module table: {inner}"
     assert "docs/architecture.md" in readme
 
 
@@ -410,7 +413,7 @@ def test_the_readme_names_every_top_level_module_once():
     """The README's glance at the package: each public top-level module or package,
     once, and nothing else (the module-level table stays in docs/architecture.md)."""
     readme = (PACKAGE.parent / "README.md").read_text()
-    names = re.findall(r"^\| `([a-z]\w*)` \|", readme, flags=re.MULTILINE)
+    names = re.findall(r"^\| `gearctrl\.([a-z]\w*)` \|", readme, flags=re.MULTILINE)
     top = {m.split(".")[1] for m in package_sources()
            if m.count(".") >= 1 and not m.split(".")[1].startswith("_")}
     assert len(names) == len(set(names)), "the README names a module twice"
