@@ -158,7 +158,8 @@ def test_scaling_keeps_every_bit_of_ordinary_signals():
     x = np.random.default_rng(3).standard_normal(257)
     assert float(rms(x)) == float(np.sqrt(np.mean(x**2)))
     c = x - x.mean()
-    assert float(kurtosis(x)) == float(np.mean(c**4) / np.mean(c**2) ** 2)
+    # the fourth power as the moments take it, by squaring the square
+    assert float(kurtosis(x)) == float(np.mean((c**2) ** 2) / np.mean(c**2) ** 2)
 
 
 # -- parametric instability ---------------------------------------------------------------

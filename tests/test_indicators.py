@@ -379,3 +379,39 @@ def test_window_features_share_one_difference_signal_and_equal_each_indicator(mo
     for name in names:
         assert np.array_equal(feats[name], getattr(ind, name)(x, Orders(19)))
     assert len(calls) == 1 + len(names)  # outside window_features: one each
+
+
+def test_window_features_decompose_once_for_every_dwt_level(monkeypatch):
+    """Inside window_features the DWT-RMS of every level reads one wavelet
+    decomposition of the residual (to pywt's deepest level), and each level's value
+    equals dwt_rms of that level alone, and the RMS of dwt_detail, bit for bit."""
+    import pywt
+
+    from gearctrl.indicators import dwt_rms, statistical, window_features
+    from gearctrl.signals import dwt_detail, mesh_cycle_window, residual_signal
+
+    rng = np.random.default_rng(5)
+    angle = 2 * np.pi * np.arange(2052) / 2052
+    x = np.cos(19 * angle)[None] + 0.05 * rng.standard_normal((4, 2052))
+    levels = [1, 2, 3, 4, 5, 6]
+    calls = []
+    real = pywt.wavedec
+
+    def counted(*args, **kwargs):
+        calls.append(kwargs.get("level"))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(statistical.pywt, "wavedec", counted)
+    feats = window_features(x, 19, indicators=["dwt_rms"], dwt_levels=levels, tooth=3)
+    assert calls == [None]  # one decomposition, to the deepest level
+    monkeypatch.setattr(statistical.pywt, "wavedec", real)
+    residual = residual_signal(x, 19)
+
+    def window(d):
+        return mesh_cycle_window(d, n_teeth=19, tooth=3, cycles=3.0)
+
+    for level in levels:
+        alone = dwt_rms(residual, level=level, window=window)
+        assert np.array_equal(feats[f"dwt_rms@{level}"], alone)
+        detail = window(dwt_detail(residual, level=level))
+        assert np.array_equal(alone, np.sqrt(np.mean(detail**2, axis=-1)))

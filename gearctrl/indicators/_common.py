@@ -117,7 +117,22 @@ def central_moments(
         raise ValueError(
             f"{what} has zero variance along axis, so its normalised moments are undefined"
         )
-    return m2, np.mean(centred**order, axis=axis)
+    return m2, np.mean(_integer_power(centred, order), axis=axis)
+
+
+def _integer_power(x: np.ndarray, order: int) -> np.ndarray:
+    """``x**order`` for an integer ``order >= 1`` by repeated squaring: a few
+    multiplications per sample instead of numpy's general ``pow`` (which it calls for
+    every exponent but 2), within a few rounding errors of it."""
+    result = None
+    square = x
+    while True:
+        if order & 1:
+            result = square if result is None else result * square
+        order >>= 1
+        if not order:
+            return result
+        square = square * square
 
 
 def normalised_moment(

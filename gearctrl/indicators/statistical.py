@@ -13,8 +13,8 @@ import numpy as np
 import pywt
 
 from .._validate import safe_rms
-from ..signals import dwt_detail
-from ._common import nonzero, normalised_moment, signal
+from ..signals.wavelets import checked_level, checked_wavelet, detail_of
+from ._common import derived, nonzero, normalised_moment, signal
 
 __all__ = ["rms", "kurtosis", "crest_factor", "dwt_rms"]
 
@@ -192,10 +192,16 @@ def dwt_rms(
     >>> [round(float(dwt_rms(noise, level=k)) ** 2, 2) for k in (1, 2)]
     [0.5, 0.25]
     """
-    arr, ax = signal(x, axis)
+    w = checked_wavelet(wavelet, mode)
+    # One decomposition to pywt's deepest level serves every level of one signal (the
+    # levels of a study's features, inside shared_signals).
+    arr, ax, coeffs = derived(x, axis, ("wavedec", w.name, tuple(w.dec_lo), mode),
+                              lambda a, ax: pywt.wavedec(a, w, mode=mode, axis=ax),
+                              min_length=1)
+    level = checked_level(level, w, arr.shape[ax])
     # The detail is computed on the whole record and windowed afterwards: windowing first
     # would put the window's edges, not the signal, into the wavelet band.
-    detail = dwt_detail(arr, wavelet=wavelet, level=level, mode=mode, axis=ax)
+    detail = detail_of(coeffs, level, w, mode=mode, axis=ax, n_samples=arr.shape[ax])
     if window is not None:
         detail = window(detail)
     return safe_rms(detail, ax)

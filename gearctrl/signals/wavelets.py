@@ -84,25 +84,50 @@ def dwt_detail(
     """
     arr = real_signal("x", x)
     ax = check_axis("axis", axis, arr.ndim)
+    w = checked_wavelet(wavelet, mode)
+    level = checked_level(level, w, arr.shape[ax])
+    return detail_of(pywt.wavedec(arr, w, mode=mode, level=level, axis=ax), level, w,
+                     mode=mode, axis=ax, n_samples=arr.shape[ax])
+
+
+def checked_wavelet(wavelet: object, mode: str) -> pywt.Wavelet:
+    """The wavelet, its extension mode checked (private to gearctrl)."""
     w = _check_wavelet(wavelet)
     if mode not in pywt.Modes.modes:
         raise ValueError(f"mode must be one of {pywt.Modes.modes}, got {mode!r}")
+    return w
+
+
+def checked_level(level: object, wavelet: pywt.Wavelet, n_samples: int) -> int:
+    """The decomposition level, checked against ``n_samples`` (private to gearctrl)."""
     level = check_integer("level", level, minimum=1)
-    n_samples = arr.shape[ax]
     # pywt's own limit: beyond it the filter is longer than the coefficients of the
     # level, and the detail band is dominated by boundary effects.
-    max_level = pywt.dwt_max_level(n_samples, w.dec_len)
+    max_level = pywt.dwt_max_level(n_samples, wavelet.dec_len)
     if level > max_level:
         raise ValueError(
             f"level={level} is too deep for {n_samples} samples: "
-            f"pywt.dwt_max_level({n_samples}, {w.name!r}) = {max_level}; level {level} "
-            f"needs at least {(w.dec_len - 1) * 2**level} samples"
+            f"pywt.dwt_max_level({n_samples}, {wavelet.name!r}) = {max_level}; level "
+            f"{level} needs at least {(wavelet.dec_len - 1) * 2**level} samples"
         )
-    # wavedec returns [cA_n, cD_n, cD_n-1, ..., cD_1]: keep only cD_n (index 1), the
-    # detail of the deepest level, i.e. the octave band fs / 2**(level + 1) .. fs / 2**level.
-    coeffs = pywt.wavedec(arr, w, mode=mode, level=level, axis=ax)
-    kept = [np.zeros_like(c) for c in coeffs]
-    kept[1] = coeffs[1]
-    rec = pywt.waverec(kept, w, mode=mode, axis=ax)
+    return level
+
+
+def detail_of(coeffs: list[np.ndarray], level: int, wavelet: pywt.Wavelet, *, mode: str,
+              axis: int, n_samples: int) -> np.ndarray:
+    """The level-``level`` detail in time from ``pywt.wavedec``'s output of any depth
+    ``D >= level``, ``[cA_D, cD_D, ..., cD_1]`` (private to gearctrl).
+
+    The details of levels up to ``level`` do not depend on how much deeper the
+    decomposition went (each level transforms the approximation above it), so one
+    decomposition serves every level, bit for bit what a decomposition to ``level``
+    gives."""
+    depth = len(coeffs) - 1
+    # cD_L, with every other coefficient of a level-L decomposition zeroed: the octave
+    # band fs / 2**(L + 1) .. fs / 2**L; cA_L has the shape of cD_L
+    d_level = coeffs[depth - level + 1]
+    kept = [np.zeros_like(d_level), d_level]
+    kept += [np.zeros_like(c) for c in coeffs[depth - level + 2:]]
+    rec = pywt.waverec(kept, wavelet, mode=mode, axis=axis)
     # waverec may return one extra sample for odd lengths; trim to the input length.
-    return np.take(rec, np.arange(n_samples), axis=ax)
+    return np.take(rec, np.arange(n_samples), axis=axis)
