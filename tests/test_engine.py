@@ -257,3 +257,43 @@ def test_every_law_is_one_table_entry(law):
     x[2] = 0.3
     t = 0.3 / (2 * np.pi * box.input_speed)
     assert float(sys.stiffness(t, x)) == pytest.approx(float(mesh(0.3)), rel=1e-12)
+
+
+def _smooth_sampled_curve(box: gc.Gearbox) -> gc.MeshStiffness:
+    """The baseline curve's mean and first five mesh harmonics, sampled at 4096 points:
+    smooth, but the interpolant bends at every sample."""
+    healthy = gc.mesh_stiffness(box.pair)
+    a = np.linspace(0.0, 2 * np.pi, 4096, endpoint=False)
+    spectrum = np.fft.rfft(healthy(a))
+    keep = np.zeros(spectrum.size, bool)
+    keep[: 5 * 19 + 1 : 19] = True
+    return gc.MeshStiffness.from_samples(a, np.fft.irfft(np.where(keep, spectrum, 0), a.size),
+                                         n_pinion=19)
+
+
+def test_a_curve_from_samples_is_stepped_across_its_kinks_at_fourth_order():
+    """At constant speed a CF4 step takes its node values from the curve's exact mean
+    and trend over the step (MeshStiffness.interval_moments), so the kinks of a curve
+    from samples are not cut at and cost no order: from 2.5 to 1.25 us the error of
+    y1_ddot falls 16-fold (measured 7.9e-6 -> 5.0e-7 of its maximum). With point values
+    at the nodes and no cuts it fell fourfold, from 2.1e-4; with a cut at every kink
+    (up to 0.4.1) each record cost twenty times as much. The kinks within two stiff
+    tails of a sample are still cut at (the tail's map would cross them)."""
+    box = gc.baseline()
+    curve = _smooth_sampled_curve(box)
+    sched = schedule.Nominal([curve], box.input_speed)
+    assert sched.by_moments.tolist() == [True]
+    # no jump, no steep ramp: its sharp kinks (most samples) are soft cuts, cut at only
+    # just before a sample
+    assert sched.breaks.size > 3000 and np.all(sched.kind == 2)
+
+    def y1_ddot(h):
+        res = gc.simulate(box, curve, duration=0.02, outputs="y1_ddot", max_substep=h,
+                          step_check=False)
+        return res.outputs
+
+    ref = y1_ddot(0.3125e-6)
+    scale = np.max(np.abs(ref))
+    coarse, fine = (np.max(np.abs(y1_ddot(h) - ref)) / scale for h in (2.5e-6, 1.25e-6))
+    assert fine < 1e-6
+    assert coarse / fine > 10  # fourth order: 16

@@ -235,6 +235,37 @@ def test_mean_is_the_average_of_the_curve(healthy):
     assert healthy.mean == pytest.approx(healthy(dense).mean(), rel=1e-5)
 
 
+def test_interval_moments_match_adaptive_quadrature(healthy):
+    """The mean and first Legendre moment over intervals that hold kinks, breakpoints
+    at their ends, a wrap of the period, and several revolutions, against
+    scipy.integrate.quad told where the kinks are."""
+    from scipy.integrate import quad
+
+    a = np.linspace(0.0, 2 * np.pi, 97, endpoint=False)
+    curve = MeshStiffness.from_samples(a, healthy(a) * (1 + 0.1 * np.sin(5 * a)),
+                                       n_pinion=19, breakpoints=healthy.breakpoints)
+    rng = np.random.default_rng(2)
+    lo = np.concatenate([rng.uniform(0, 4 * np.pi, 40), [2 * np.pi - 0.05],
+                         healthy.breakpoints[:2]])
+    # no breakpoint strictly inside an interval (the steppers cut there)
+    nxt = np.array([curve.breakpoints[curve.breakpoints > np.mod(x, 2 * np.pi) + 1e-12].min(
+        initial=2 * np.pi + curve.breakpoints[0]) - np.mod(x, 2 * np.pi) for x in lo])
+    hi = lo + np.minimum(rng.uniform(0.01, 0.2, lo.size), nxt)
+    mean, first = curve.interval_moments(lo, hi)
+    for x0, x1, m0, m1 in zip(lo, hi, mean, first, strict=True):
+        inside = [p + 2 * np.pi * r for r in range(3) for p in a if x0 < p + 2 * np.pi * r < x1]
+
+        def u(th, x0=x0, x1=x1):
+            return 2 * (th - x0) / (x1 - x0) - 1
+
+        ref0 = quad(lambda th: float(curve(th)), x0, x1, points=inside or None,
+                    epsabs=1e-12 * curve.mean * (x1 - x0), epsrel=1e-12)[0] / (x1 - x0)
+        ref1 = quad(lambda th: float(curve(th)) * u(th), x0, x1, points=inside or None,
+                    epsabs=1e-12 * curve.mean * (x1 - x0), epsrel=1e-12)[0] / (x1 - x0)
+        assert m0 == pytest.approx(ref0, rel=1e-10)
+        assert m1 == pytest.approx(ref1, rel=1e-8, abs=1e-10 * curve.mean)
+
+
 def test_from_samples_round_trip_and_validation(healthy):
     k = MeshStiffness.from_samples(
         healthy.angle, healthy.stiffness, n_pinion=19, breakpoints=healthy.breakpoints

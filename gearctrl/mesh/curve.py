@@ -395,23 +395,85 @@ class MeshStiffness:
         # Constant speed: the pinion angle is 2 pi f t.
         return self(_TWO_PI * speed * times)
 
+    def interval_moments(self, lo: Any, hi: Any) -> tuple[np.ndarray, np.ndarray]:
+        """[N/m] The mean and the first Legendre moment of the curve over angle intervals.
+
+        For each interval ``[lo, hi]`` [rad] (``0 < hi - lo`` below one period, no
+        breakpoint strictly inside), with ``u = 2 (theta - lo) / (hi - lo) - 1`` running
+        from -1 to 1: ``mean = (1/2) integral k du`` and ``first = (1/2) integral k u du``,
+        exact for the piecewise-linear curve (two Gauss points on every stretch between
+        its samples, where it is linear). A straight stretch ``k = c + d u`` gives
+        ``(c, d / 3)``. A time stepper that needs the stiffness's average and trend over
+        a step reads them here instead of from point values, which a kink inside the
+        step would bias.
+
+        Examples
+        --------
+        Over two samples of a sawtooth the mean is the average height and the first
+        moment a third of the half-rise:
+
+        >>> import numpy as np
+        >>> from gearctrl.mesh import MeshStiffness
+        >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+        >>> k = MeshStiffness.from_samples(a, 1e8 * (1 + np.arange(8) % 2), n_pinion=1)
+        >>> mean, first = k.interval_moments([0.0], [a[1]])
+        >>> round(float(mean[0]) / 1e8, 6), round(float(first[0]) / 1e8, 6)
+        (1.5, 0.166667)
+        >>> mean, first = k.interval_moments([0.0], [a[2]])  # up and down: a kink
+        >>> round(float(mean[0]) / 1e8, 6), round(float(first[0]) / 1e8, 6)
+        (1.5, 0.0)
+        """
+        lo = np.asarray(lo, dtype=float)
+        hi = np.asarray(hi, dtype=float)
+        shape = np.broadcast_shapes(lo.shape, hi.shape)
+        a = np.broadcast_to(lo, shape).ravel()
+        b = np.broadcast_to(hi, shape).ravel()
+        period = self.period
+        knots = self._segments[0]  # where the linear rule changes: samples, breakpoints
+        # each interval from its start's period on: the knots of two periods hold it
+        shift = np.floor(a / period) * period
+        a0, b0 = a - shift, b - shift
+        all_knots = np.concatenate([knots, knots + period, knots + 2.0 * period])
+        first = np.searchsorted(all_knots, a0, side="right")
+        count = np.maximum(np.searchsorted(all_knots, b0, side="left") - first, 0)
+        # the stretches of each interval: its ends and the knots strictly inside
+        parts = count + 1
+        owner = np.repeat(np.arange(a.size), parts)
+        pos = np.arange(owner.size) - np.repeat(np.cumsum(parts) - parts, parts)
+        top = all_knots.size - 1
+        left = np.where(pos == 0, a0[owner],
+                        all_knots[np.minimum(first[owner] + pos - 1, top)])
+        right = np.where(pos == count[owner], b0[owner],
+                         all_knots[np.minimum(first[owner] + pos, top)])
+        mid, half = 0.5 * (left + right), 0.5 * (right - left)
+        offset = half / math.sqrt(3.0)  # two-point Gauss: exact for k u, a quadratic
+        x = np.concatenate([mid - offset, mid + offset])
+        k = _evaluate(self, self.stiffness, x + np.tile(shift[owner], 2))
+        centre, radius = 0.5 * (a0 + b0), 0.5 * (b0 - a0)
+        u = (x - np.tile(centre[owner], 2)) / np.tile(radius[owner], 2)
+        w = np.tile(half / radius[owner], 2) * 0.5  # du / 2 per Gauss point
+        owners = np.tile(owner, 2)
+        mean = np.bincount(owners, w * k, minlength=a.size)
+        slope = np.bincount(owners, w * k * u, minlength=a.size)
+        return mean.reshape(shape), slope.reshape(shape)
+
     def step_angles(self, *, rtol: float = 1e-4, max_change: float = 0.03) -> np.ndarray:
         """[rad] Angles a time stepper must not step across: jumps, kinks, steep ramps.
 
         The curve is piecewise linear between its samples, so its slope changes at every
-        sample. Where it changes little (a smooth curve sampled densely), a fourth-order
-        step across the kink stays accurate; where it changes a lot (a jump smoothed over
-        a few samples of a curve from measurements), a step across it loses an order. So the
-        steppers cut at the
-        ``breakpoints`` and at every sample whose slope change, times the mean sample
-        spacing, exceeds ``rtol`` times the mean stiffness. A steep segment (a smoothed
+        sample. A fourth-order step whose node values are point values loses an order
+        across such a kink where it is sharp (a jump smoothed over a few samples of a
+        measured curve). So a stepper cuts at the ``breakpoints`` and at every sample
+        whose slope change, times the mean sample spacing, exceeds ``rtol`` times the
+        mean stiffness. A stepper that takes the curve's exact mean and trend over each
+        step (:meth:`interval_moments`, as :func:`gearctrl.simulate` does at constant
+        speed) steps across a mild kink at full order; it cuts at the kinks as sharp as a
+        ramp's ends (``rtol = max_change``), and at the others just before a sample,
+        where the stiff modes follow the bend within nanoseconds and the sample sees it.
+        A steep segment (a smoothed
         jump) also changes the stiffness too fast for the steps' length: it is cut into
         equal parts over which the stiffness changes by at most ``max_change`` times its
-        mean, so the steps there are as short as the stiffness needs. Measured on the
-        baseline curve resampled at 256 / 4096 points without breakpoints, a simulation
-        against a stiff reference: 2e-3 of the acceleration maximum without these cuts,
-        8e-7 / 4e-7 with them (831 / 646 cuts a revolution; a tenth of ``max_change``
-        cuts eight times as often for the same accuracy).
+        mean, so the steps there are as short as the stiffness needs.
 
         Parameters
         ----------

@@ -124,6 +124,21 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
     offsets = np.concatenate([(np.arange(m)[:, None] + NODES[None, :]).ravel() * h, tail_mid])
     k_reg = schedule.stiffness(pieces.starts[regular][:, None] + offsets[None, :],
                                intervals[regular][:, None])
+    # a curve from samples: its exact mean and trend over each step and tail part
+    # (the schedule's line_values), which a kink inside them leaves at full order
+    line = getattr(schedule, "line_values", None)
+    if line is not None:
+        n_c, n_r = k_reg.shape[:2]
+        lo = pieces.starts[regular][:, None] + np.arange(m)[None, :] * h  # (n_reg, m)
+        nodes = k_reg[:, :, :2 * m].reshape(n_c, n_r, m, 2)
+        line(nodes, lo, lo + h, NODES)
+        k_reg[:, :, :2 * m] = nodes.reshape(n_c, n_r, 2 * m)
+        if tail:
+            lo = (pieces.starts[regular][:, None] + (pieces.step - tail)
+                  + np.arange(parts)[None, :] * (tail / parts))  # (n_reg, parts)
+            ends = k_reg[:, :, 2 * m:].reshape(n_c, n_r, parts, 2)
+            line(ends, lo, lo + tail / parts, TAIL_POINTS)
+            k_reg[:, :, 2 * m:] = ends.reshape(n_c, n_r, 2 * parts)
     work_reg = _work_list(k_reg)
     rc, ri = np.nonzero(work_reg)
     kr = k_reg[rc, ri]  # (n_work, 2 m (+ 2 with a tail))
@@ -165,6 +180,12 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
         points = ps[:, None] + np.where(cf4[:, None], NODES[None, :],
                                         TAIL_POINTS[None, :]) * pl[:, None]
         k_pc = schedule.stiffness(points, intervals[owner][:, None])  # (C, n_pieces, 2)
+        if line is not None:
+            for sel, shares in ((cf4, NODES), (~cf4, TAIL_POINTS)):
+                if sel.any():
+                    values = k_pc[:, sel]
+                    line(values, ps[sel], ps[sel] + pl[sel], shares)
+                    k_pc[:, sel] = values
         # pieces are sorted by interval: `first` marks where each interval's run
         # begins, `group` numbers the intervals, `rank` is a piece's place in its run
         first = np.r_[True, owner[1:] != owner[:-1]]

@@ -59,11 +59,15 @@ class Cuts:
     """Instants inside sample intervals where the stepping must cut, sorted by interval
     and time: ``owner`` (n,) the interval (an index into the intervals being cut),
     ``time`` (n,) [s], ``jump`` (n,) whether the stiffness jumps there (True) or only
-    bends (a kink, or a point inside a steep ramp)."""
+    bends (a kink, or a point inside a steep ramp); ``soft`` (n,) or None: a kink the
+    steps cross at full order (their node values are the stiffness's exact mean and
+    trend over each step), cut at only where a stiff tail would cross it, within two
+    tails of an interval's end."""
 
     owner: np.ndarray
     time: np.ndarray
     jump: np.ndarray
+    soft: np.ndarray | None = None
 
     @classmethod
     def none(cls) -> Cuts:
@@ -139,6 +143,10 @@ def cut_intervals(starts: np.ndarray, step: float, cuts: Cuts, *, substeps: int,
     tol = 1e-9 * step
     owner, time, jump = cuts.owner, cuts.time, cuts.jump
     inside = (time > starts[owner] + tol) & (time < starts[owner] + step - tol)
+    if cuts.soft is not None:
+        # the tail's map is exact to first order in a stiffness slope that stays one:
+        # a kink inside it would leave the stiff modes' bend to the sample unresolved
+        inside &= ~cuts.soft | (time > starts[owner] + step - 2.0 * tail)
     owner, time, jump = owner[inside], time[inside], jump[inside]
     first = np.searchsorted(owner, np.arange(n), side="left")
     count = np.searchsorted(owner, np.arange(n), side="right") - first

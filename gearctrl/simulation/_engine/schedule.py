@@ -28,6 +28,15 @@ __all__ = ["Nominal", "Pinion", "Constant", "repeated_breaks", "quartic"]
 
 _TWO_PI = 2.0 * math.pi
 
+_SHARP_KINK = 0.03
+"""A kink of a curve stepped by moments stays a cut when its slope change over a
+sample spacing exceeds this share of the mean stiffness (``MeshStiffness.step_angles``'
+``rtol``), the ``max_change`` of its steep ramps' parts: such a kink ends a smoothed
+jump, and a CF4 step across it, even with the curve's exact mean and trend, makes an
+error of the jump's size (the resampled baseline curve then needed 0.6 us substeps).
+Milder kinks (2e-3 for 4096 samples of five mesh harmonics) are soft cuts."""
+
+
 
 def repeated_breaks(breaks: np.ndarray, jump: np.ndarray, lo: float, hi: float,
                     span: float) -> tuple[np.ndarray, np.ndarray]:
@@ -57,8 +66,17 @@ class Nominal:
     [Hz]: cuts at fixed instants, periodic in time.
 
     The curves repeat after ``revolutions`` (the least common multiple of theirs: one
-    revolution, or the hunting period of a gear-tooth fault); their jumps and kinks
-    (``MeshStiffness.step_angles``) are cut at, for all curves of a batch at once.
+    revolution, or the hunting period of a gear-tooth fault); their jumps and steep
+    ramps (``MeshStiffness.step_angles``) are cut at, for all curves of a batch at once.
+
+    A curve from samples bends at every sample. Its mild kinks are soft cuts
+    (:class:`~.pieces.Cuts`), cut at only within two stiff tails of a sample: a CF4
+    step takes its two node values from the curve's exact mean and trend over the step
+    (:meth:`line_values`), which is what the scheme's fourth order rests on, so a kink
+    inside a step costs no order and the steps keep their tabulated length; only the
+    tail's map before a sample, whose stiff modes follow a bend within nanoseconds,
+    must not cross one. The curves of the energy method are smooth between their jumps
+    and keep point values.
     """
 
     def __init__(self, meshes: Sequence[MeshStiffness], speed: float):
@@ -67,14 +85,24 @@ class Nominal:
         self.revolutions = math.lcm(*(int(m.revolutions) for m in self.meshes))
         self.cycle = self.speed / self.revolutions  # [Hz] of the curves' common period
         parts, jumps = [], []
-        for m in self.meshes:
+        # a curve with kinks among its cuts (one from samples) is stepped by moments:
+        # its mild kinks are soft cuts (pieces.Cuts), kept only near the samples
+        self.by_moments = np.array([m.step_angles().size > m.breakpoints.size
+                                    for m in self.meshes], dtype=bool)
+        hard = []
+        for m, moments in zip(self.meshes, self.by_moments, strict=True):
             reps = self.revolutions // int(m.revolutions)
             shift = m.period * np.arange(reps)[:, None]
             parts.append((m.step_angles()[None, :] + shift).ravel())
             jumps.append((m.breakpoints[None, :] + shift).ravel())
+            kept = m.step_angles(rtol=_SHARP_KINK) if moments else m.step_angles()
+            hard.append((kept[None, :] + shift).ravel())
         breaks = np.unique(np.concatenate(parts)) if parts else np.empty(0)
         self.breaks = breaks / (_TWO_PI * self.revolutions)  # [periods] in [0, 1)
-        self.jump = np.isin(breaks, np.concatenate(jumps)) if parts else np.empty(0, bool)
+        # each break's kind: 1 a jump, 0 a bend, 2 a soft kink
+        jump = np.isin(breaks, np.concatenate(jumps)) if parts else np.empty(0, bool)
+        soft = ~np.isin(breaks, np.concatenate(hard)) if parts else np.empty(0, bool)
+        self.kind = np.where(jump, 1, np.where(soft, 2, 0))
         self.k_range = (min(float(np.min(m.stiffness)) for m in self.meshes),
                         max(float(np.max(m.stiffness)) for m in self.meshes))
 
@@ -90,14 +118,32 @@ class Nominal:
         out[:, order] = stiffness_of_many(self.meshes, theta[order])
         return out.reshape(len(self.meshes), *np.shape(t))
 
+    def line_values(self, k: np.ndarray, a: np.ndarray, b: np.ndarray,
+                    shares: np.ndarray) -> None:
+        """Set, in ``k`` (n_cases, *a.shape, len(shares)), the values at ``shares`` of
+        the steps ``[a, b]`` [s] of the cases stepped by moments: those of the straight
+        line with the curve's exact mean and first Legendre moment over the step
+        (``MeshStiffness.interval_moments``), ``mean + 3 first u`` at ``u = 2 share -
+        1``. A CF4 step (its Gauss nodes) and a tail's map (a quarter and three
+        quarters) need no more of the stiffness than that line's mean and slope; on a
+        straight stretch its values are the point values (to rounding)."""
+        if not self.by_moments.any():
+            return
+        w = _TWO_PI * self.speed
+        u = 2.0 * np.asarray(shares, dtype=float) - 1.0
+        for c in np.flatnonzero(self.by_moments):
+            mean, first = self.meshes[c].interval_moments(w * a, w * b)
+            k[c] = mean[..., None] + 3.0 * first[..., None] * u
+
     def cuts(self, starts: np.ndarray, step: float) -> Cuts:
         if not self.breaks.size:
             return Cuts.none()
         r0 = np.asarray(starts, dtype=float) * self.cycle
         r1 = r0 + step * self.cycle
-        allb, jump = repeated_breaks(self.breaks, self.jump, float(r0.min()),
+        allb, kind = repeated_breaks(self.breaks, self.kind, float(r0.min()),
                                      float(r1.max()), 1.0)
-        return _search_cuts(allb, jump, r0, r1, 1e-9 * step * self.cycle, self.cycle)
+        found = _search_cuts(allb, kind, r0, r1, 1e-9 * step * self.cycle, self.cycle)
+        return Cuts(found.owner, found.time, found.jump == 1, found.jump == 2)
 
 
 class Constant:

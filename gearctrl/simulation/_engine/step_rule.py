@@ -14,9 +14,10 @@ time on every record.
   error grows with the mode that the stiffness variation drives.
 
 A curve from samples (kinks at every sample, steep ramps where jumps are smoothed) is
-cut where it bends sharply (``MeshStiffness.step_angles``) and otherwise starts from the
-same rule: its smoothness decides, through the step check, whether it needs shorter
-substeps.
+cut at its steep ramps and sharpest kinks (``MeshStiffness.step_angles``; at constant
+speed its milder kinks only just before a sample, each step taking the curve's exact
+mean and trend) and otherwise starts from the same rule: its smoothness decides,
+through the step check, whether it needs shorter substeps.
 """
 
 from __future__ import annotations
