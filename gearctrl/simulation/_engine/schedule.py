@@ -37,7 +37,6 @@ error of the jump's size (the resampled baseline curve then needed 0.6 us subste
 Milder kinks (2e-3 for 4096 samples of five mesh harmonics) are soft cuts."""
 
 
-
 def repeated_breaks(breaks: np.ndarray, jump: np.ndarray, lo: float, hi: float,
                     span: float) -> tuple[np.ndarray, np.ndarray]:
     """``breaks`` (in ``[0, span)``) repeated over every period ``span`` that meets
@@ -142,6 +141,7 @@ class Nominal:
         r1 = r0 + step * self.cycle
         allb, kind = repeated_breaks(self.breaks, self.kind, float(r0.min()),
                                      float(r1.max()), 1.0)
+        # the search carries each cut's kind in its flag: split it into jump and soft
         found = _search_cuts(allb, kind, r0, r1, 1e-9 * step * self.cycle, self.cycle)
         return Cuts(found.owner, found.time, found.jump == 1, found.jump == 2)
 
