@@ -335,6 +335,28 @@ def test_batch_equals_single_runs(box, healthy, cracked):
     assert np.all(np.abs(trans.outputs[:, 2] - single.outputs) <= scale)
 
 
+def test_batch_of_curves_from_samples_equals_single_runs(box, healthy, cracked):
+    """Curves from samples are stepped by their moments, each case its own mean and
+    trend over each step. Two smooth curves on one grid (one 5 % stiffer: the same
+    cuts) batch to their single runs within the exponential tables' rounding (measured
+    3.6e-10 and 1.2e-9 of y1_ddot's maximum); a smooth curve batched with an
+    energy-method one, which adds its tooth entries as cuts, stays within the records'
+    step error of its single run (at 0.5 us substeps)."""
+    a = np.linspace(0.0, 2 * np.pi, 1024, endpoint=False)
+    values = healthy.mean * (1 + 0.1 * np.cos(19 * a) + 0.02 * np.cos(38 * a + 0.4))
+    smooth = MeshStiffness.from_samples(a, values, n_pinion=19)
+    stiffer = MeshStiffness.from_samples(a, 1.05 * values, n_pinion=19)
+    for group, tol, substep in (([smooth, stiffer], 1e-8, None), ([smooth, cracked], 1e-6,
+                                                                    0.5e-6)):
+        kwargs = dict(duration=0.02, outputs=["y1", "y1_ddot"], step_check=False,
+                      max_substep=substep)
+        batch = simulate_batch(box, group, **kwargs)
+        for i, mesh in enumerate(group):
+            single = simulate(box, mesh, **kwargs)
+            scale = np.abs(single.outputs).max(axis=1)[:, None]
+            assert np.all(np.abs(batch.outputs[:, i] - single.outputs) <= tol * scale), i
+
+
 # -- bad input ------------------------------------------------------------------------------
 def test_fs_too_low_for_mesh_period(box, cracked):
     with pytest.raises(ValueError, match=r"fs=3000 Hz is too low.*fs >= 5700 Hz"):
