@@ -112,6 +112,26 @@ def test_sensitivity_table(serial):
         assert row["interval"][0] <= row["mean"] <= row["interval"][1] + 1e-12
 
 
+def test_sensitivity_table_rows_equal_one_call_per_selection(serial, monkeypatch):
+    """The table calls sensitivity once per batch of selections on the same sizes
+    (and at most result._BATCH of them a call); each row is what a call of its own
+    selection gives: the same bootstrap resamples, the sums to rounding."""
+    from gearctrl.metrics import sensitivity
+
+    monkeypatch.setattr(result_mod, "_BATCH", 3)  # the chunking, on a small table
+    for row in serial.sensitivity_table():
+        depths, vals = serial.values(configuration=row["configuration"],
+                                     input_speed=row["input_speed_hz"],
+                                     snr_db=row["snr_db"], indicator=row["indicator"],
+                                     level=row["level"])
+        alone = sensitivity(depths, vals, constant="zero")
+        assert row["per_realization"] == tuple(float(v) for v in alone.per_realization)
+        assert row["interval"] == tuple(float(v) for v in alone.interval)
+        np.testing.assert_allclose([row["mean"], row["sd"], *row["bootstrap_interval"]],
+                                   [alone.mean, alone.sd, *alone.bootstrap_interval],
+                                   rtol=1e-13, atol=1e-15)
+
+
 @pytest.mark.parametrize(
     ("change", "match"),
     [

@@ -15,6 +15,11 @@ from .._validate import check_in_range, check_path
 
 __all__ = ["StudyResult", "COLUMNS", "FAULT_COLUMNS"]
 
+_BATCH = 32
+"""Indicator selections per call of :func:`~gearctrl.metrics.sensitivity` in a
+sensitivity table: its bootstrap holds 2000 resamples of every realisation of every
+entry at once (32 entries of 50 realisations: 26 MB)."""
+
 COLUMNS = (
     "configuration",
     "input_speed_hz",
@@ -274,6 +279,7 @@ class StudyResult:
         false_alarm = check_in_range("false_alarm", false_alarm, 0.0, 1.0, inclusive=False)
         out = []
         types = self.fault_types if self.is_fault_study else (None,)
+        chosen = []
         for cfg, speed, snr, ind, level in self.groups():
             if snr_db is not None and snr != snr_db:
                 continue
@@ -282,44 +288,65 @@ class StudyResult:
             if input_speed is not None and speed != input_speed:
                 continue
             for ftype in types:
-                depths, vals = self._select(cfg, speed, snr, ind, level, ftype)
-                sens = sensitivity(depths, vals, constant="zero")
-                trend = int(np.sign(np.round(float(sens.mean), 12)))
-                row = {
-                    "configuration": cfg, "input_speed_hz": speed, "snr_db": snr,
-                    **({} if ftype is None else {"fault_type": ftype}),
-                    "indicator": ind, "level": level,
-                    "mean": float(sens.mean), "sd": float(sens.sd),
-                    "interval": tuple(float(v) for v in sens.interval),
-                    "bootstrap_interval": tuple(float(v) for v in sens.bootstrap_interval),
-                    "trend": trend, "alarm_direction": None, "auc_smallest": None,
-                    "auc": {},
-                    "smallest_detected_m": None,
-                    "n_realizations": int(sens.n_realizations),
-                    "per_realization": tuple(float(v) for v in sens.per_realization),
-                }
-                if depths[0] == 0.0 and depths.size >= 2:
-                    healthy, damaged = vals[:, 0], vals[:, 1:]
-                    auc = detection_auc(healthy, damaged)
-                    # one orientation for the AUC and the alarm: the side on which the
-                    # largest size leaves healthy. The Spearman trend can disagree for an
-                    # indicator that is not monotone in the size (it rose, then fell
-                    # below healthy: a residual RMS detected at the smallest spall read
-                    # an AUC of 0 there)
-                    rising = bool(auc[-1] >= 0.5)
-                    # the falling side counted as such (not 1 - AUC, whose rounding
-                    # would part two equal counts and so their ranks)
-                    auc = auc if rising else detection_auc(-healthy, -damaged)
-                    row["alarm_direction"] = 1 if rising else -1
-                    row["auc"] = {float(d): float(a)
-                                  for d, a in zip(depths[1:], auc, strict=True)}
-                    row["auc_smallest"] = float(auc[0])
-                    det = smallest_detected(depths[1:], healthy, damaged,
-                                            false_alarm=false_alarm,
-                                            direction="increasing" if rising
-                                            else "decreasing")
-                    row["smallest_detected_m"] = det.smallest_level
-                out.append(row)
+                chosen.append(((cfg, speed, snr, ind, level, ftype),
+                               *self._select(cfg, speed, snr, ind, level, ftype)))
+        # one sensitivity (its bootstrap above all) per set of selections on the same
+        # sizes and realisations, each a batch entry: the bootstrap draws the same
+        # resamples for every entry, so each row is what its own call gives (to the
+        # rounding of a mean over another memory layout). At most _BATCH entries a
+        # call: the bootstrap holds every resample of every entry at once.
+        batches: dict[tuple, list[int]] = {}
+        for i, (_, depths, vals) in enumerate(chosen):
+            batches.setdefault((vals.shape, depths.tobytes()), []).append(i)
+        groups = [members[k:k + _BATCH] for members in batches.values()
+                  for k in range(0, len(members), _BATCH)]
+        summary: dict[int, tuple] = {}
+        for members in groups:
+            depths = chosen[members[0]][1]
+            stacked = np.stack([chosen[i][2] for i in members], axis=1)  # (real, n, size)
+            sens = sensitivity(depths, stacked, constant="zero")
+            for j, i in enumerate(members):
+                summary[i] = (sens.mean[j], sens.sd[j], sens.interval[j],
+                              sens.bootstrap_interval[j], sens.per_realization[:, j],
+                              sens.n_realizations)
+        for i, ((cfg, speed, snr, ind, level, ftype), depths, vals) in enumerate(chosen):
+            mean, sd, interval, boot, per_real, n_real = summary[i]
+            trend = int(np.sign(np.round(float(mean), 12)))
+            row = {
+                "configuration": cfg, "input_speed_hz": speed, "snr_db": snr,
+                **({} if ftype is None else {"fault_type": ftype}),
+                "indicator": ind, "level": level,
+                "mean": float(mean), "sd": float(sd),
+                "interval": tuple(float(v) for v in interval),
+                "bootstrap_interval": tuple(float(v) for v in boot),
+                "trend": trend, "alarm_direction": None, "auc_smallest": None,
+                "auc": {},
+                "smallest_detected_m": None,
+                "n_realizations": int(n_real),
+                "per_realization": tuple(float(v) for v in per_real),
+            }
+            if depths[0] == 0.0 and depths.size >= 2:
+                healthy, damaged = vals[:, 0], vals[:, 1:]
+                auc = detection_auc(healthy, damaged)
+                # one orientation for the AUC and the alarm: the side on which the
+                # largest size leaves healthy. The Spearman trend can disagree for an
+                # indicator that is not monotone in the size (it rose, then fell
+                # below healthy: a residual RMS detected at the smallest spall read
+                # an AUC of 0 there)
+                rising = bool(auc[-1] >= 0.5)
+                # the falling side counted as such (not 1 - AUC, whose rounding
+                # would part two equal counts and so their ranks)
+                auc = auc if rising else detection_auc(-healthy, -damaged)
+                row["alarm_direction"] = 1 if rising else -1
+                row["auc"] = {float(d): float(a)
+                              for d, a in zip(depths[1:], auc, strict=True)}
+                row["auc_smallest"] = float(auc[0])
+                det = smallest_detected(depths[1:], healthy, damaged,
+                                        false_alarm=false_alarm,
+                                        direction="increasing" if rising
+                                        else "decreasing")
+                row["smallest_detected_m"] = det.smallest_level
+            out.append(row)
         return out
 
     def detection_table(
