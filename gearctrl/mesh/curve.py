@@ -431,6 +431,7 @@ class MeshStiffness:
         period = self.period
         knots = self._segments[0]  # where the linear rule changes: samples, breakpoints
         # each interval from its start's period on: the knots of two periods hold it
+        # (a third is a margin for the rounding of the shift)
         shift = np.floor(a / period) * period
         a0, b0 = a - shift, b - shift
         all_knots = np.concatenate([knots, knots + period, knots + 2.0 * period])
@@ -445,16 +446,16 @@ class MeshStiffness:
                         all_knots[np.minimum(first[owner] + pos - 1, top)])
         right = np.where(pos == count[owner], b0[owner],
                          all_knots[np.minimum(first[owner] + pos, top)])
+        # two-point Gauss on each stretch (rows: its two points), exact for k u, a
+        # quadratic where k is linear
         mid, half = 0.5 * (left + right), 0.5 * (right - left)
-        offset = half / math.sqrt(3.0)  # two-point Gauss: exact for k u, a quadratic
-        x = np.concatenate([mid - offset, mid + offset])
-        k = _evaluate(self, self.stiffness, x + np.tile(shift[owner], 2))
+        x = mid + np.array([[-1.0], [1.0]]) * (half / math.sqrt(3.0))
+        k = _evaluate(self, self.stiffness, (x + shift[owner]).ravel()).reshape(x.shape)
         centre, radius = 0.5 * (a0 + b0), 0.5 * (b0 - a0)
-        u = (x - np.tile(centre[owner], 2)) / np.tile(radius[owner], 2)
-        w = np.tile(half / radius[owner], 2) * 0.5  # du / 2 per Gauss point
-        owners = np.tile(owner, 2)
-        mean = np.bincount(owners, w * k, minlength=a.size)
-        slope = np.bincount(owners, w * k * u, minlength=a.size)
+        u = (x - centre[owner]) / radius[owner]
+        w = 0.5 * half / radius[owner]  # du / 2 per Gauss point
+        mean = np.bincount(owner, w * (k[0] + k[1]), minlength=a.size)
+        slope = np.bincount(owner, w * (k[0] * u[0] + k[1] * u[1]), minlength=a.size)
         return mean.reshape(shape), slope.reshape(shape)
 
     def step_angles(self, *, rtol: float = 1e-4, max_change: float = 0.03) -> np.ndarray:

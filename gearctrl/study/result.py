@@ -300,30 +300,29 @@ class StudyResult:
             batches.setdefault((vals.shape, depths.tobytes()), []).append(i)
         groups = [members[k:k + _BATCH] for members in batches.values()
                   for k in range(0, len(members), _BATCH)]
-        summary: dict[int, tuple] = {}
+        entry = [None] * len(chosen)  # each selection's (sensitivity, batch index)
         for members in groups:
             depths = chosen[members[0]][1]
             stacked = np.stack([chosen[i][2] for i in members], axis=1)  # (real, n, size)
             sens = sensitivity(depths, stacked, constant="zero")
             for j, i in enumerate(members):
-                summary[i] = (sens.mean[j], sens.sd[j], sens.interval[j],
-                              sens.bootstrap_interval[j], sens.per_realization[:, j],
-                              sens.n_realizations)
-        for i, ((cfg, speed, snr, ind, level, ftype), depths, vals) in enumerate(chosen):
-            mean, sd, interval, boot, per_real, n_real = summary[i]
-            trend = int(np.sign(np.round(float(mean), 12)))
+                entry[i] = (sens, j)
+        for ((cfg, speed, snr, ind, level, ftype), depths, vals), (sens, j) in zip(
+                chosen, entry, strict=True):
+            mean = float(sens.mean[j])
             row = {
                 "configuration": cfg, "input_speed_hz": speed, "snr_db": snr,
                 **({} if ftype is None else {"fault_type": ftype}),
                 "indicator": ind, "level": level,
-                "mean": float(mean), "sd": float(sd),
-                "interval": tuple(float(v) for v in interval),
-                "bootstrap_interval": tuple(float(v) for v in boot),
-                "trend": trend, "alarm_direction": None, "auc_smallest": None,
+                "mean": mean, "sd": float(sens.sd[j]),
+                "interval": tuple(float(v) for v in sens.interval[j]),
+                "bootstrap_interval": tuple(float(v) for v in sens.bootstrap_interval[j]),
+                "trend": int(np.sign(np.round(mean, 12))),
+                "alarm_direction": None, "auc_smallest": None,
                 "auc": {},
                 "smallest_detected_m": None,
-                "n_realizations": int(n_real),
-                "per_realization": tuple(float(v) for v in per_real),
+                "n_realizations": int(sens.n_realizations),
+                "per_realization": tuple(float(v) for v in sens.per_realization[:, j]),
             }
             if depths[0] == 0.0 and depths.size >= 2:
                 healthy, damaged = vals[:, 0], vals[:, 1:]
