@@ -121,9 +121,10 @@ def test_pinion_run_up_matches_stiff_solver(box, cracked):
     speed = res.outputs[res.output_labels.index("theta1_dot")]
     assert speed[-1] / w1 > 1.15  # the speed really changes
     ref = _reference(ltv, t, u, x0, lambda tt, x: ltv.state_matrix(tt, x))
-    # the step rule's 4 us (a fixed angle at the 36 Hz reached) leaves 1.2e-6 of y1_ddot
-    # here, and the step check reruns: measured 4.4e-7 at 2.9 us
-    assert "after shortening the substeps" in res.message
+    # the step rule's 4 us (a fixed angle at the 36 Hz reached): the check's estimate
+    # 5.4e-7 (up to 0.4.2, CF4 left 1.2e-6 there and the check reran at 2.9 us)
+    estimate = float(res.message.split("change the accelerations by ")[1].split()[0])
+    assert estimate <= 1e-6
     for name in ("y1_ddot", "delta", "theta1_dot", "y1"):
         i = res.output_labels.index(name)
         assert np.max(np.abs(res.outputs[i] - ref[i])) <= 1e-6 * np.max(np.abs(ref[i])), name

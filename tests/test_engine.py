@@ -164,25 +164,76 @@ def test_table_interpolates_to_its_tolerance():
 
 
 def test_pieces_of_a_recurring_length_come_from_a_table_as_exact_as_the_direct_ones():
-    """Twenty ramp parts of one length (to rounding) take a table of that length; two
-    pieces of other lengths are exponentiated directly. Each map agrees with the direct
-    product to the tables' tolerance."""
+    """Steps of the substep are the engine's step from its table: the block
+    exponential computed directly, to the tables' tolerance. Twenty ramp parts of one
+    other length (to rounding) take CF4 from a table of that length, two pieces of other
+    lengths CF4 directly: the same CF4 step on the same mean and trend either way."""
     from gearctrl.simulation._engine import maps
     from gearctrl.simulation._engine.system import gearbox_block
 
     system = gearbox_block(gc.baseline()).vibration()
-    tables = expm.Tables(system.a0, system.a1, (2.0e8, 4.2e8))
+    a0, a1 = system.a0, system.a1
+    tables = expm.Tables(a0, a1, (2.0e8, 4.2e8))
     rng = np.random.default_rng(2)
+    h = 5e-6  # [s] the substep
     # the same length computed as differences of cut times: equal to ~1e-17 s
     ends = 0.0317 + 0.41e-6 * np.arange(21)
-    tau = np.r_[np.diff(ends), 0.13e-6, 1.7e-6]
+    tau = np.r_[np.diff(ends), 0.13e-6, 1.7e-6, h, h]
     assert np.unique(tau[:20]).size > 1  # not equal to the last bit
-    ka, kb = rng.uniform(2.2e8, 4.0e8, (2, tau.size))
-    out = maps._rest_exponentials(system.a0, system.a1, tables, tau, ka, kb)
-    direct = maps._exp(system.a0, system.a1, tau, kb) @ maps._exp(system.a0, system.a1, tau, ka)
+    kbar = rng.uniform(2.2e8, 4.0e8, tau.size)
+    kdot = rng.uniform(-1e13, 1e13, tau.size)  # [N/m per s]: up to 5e7 N/m over a step
+    out = maps._step_maps(a0, a1, tables, tau, kbar, kdot, h)
+    d0, d1 = expm.dyson_terms(a0, a1, tau[22:], kbar[22:])
+    linear = d0 + kdot[22:, None, None] * d1
+    scale = np.abs(linear).max(axis=(0, 1))
+    assert np.max(np.abs(out[22:] - linear).max(axis=(0, 1)) / scale) <= 1e-9
+    # the other lengths: CF4 on the straight line of that mean and trend
+    k1, k2 = kbar[:22] + np.outer([-1.0, 1.0], kdot[:22] * tau[:22]) * (cf4.C2 - 0.5)
+    a_c1 = a0[None] + k1[:, None, None] * a1[None]
+    a_c2 = a0[None] + k2[:, None, None] * a1[None]
+    direct = cf4.step_maps(a_c1, a_c2, tau[:22], expm.expm_balanced)
     scale = np.abs(direct).max(axis=(0, 1))
-    assert np.max(np.abs(out - direct).max(axis=(0, 1)) / scale) <= 1e-9
-    assert np.array_equal(out[20:], direct[20:])  # the lengths met once: direct
+    assert np.max(np.abs(out[:22] - direct).max(axis=(0, 1)) / scale) <= 1e-9
+    # the lengths met once: direct, to the rounding of the batched exponential
+    assert np.max(np.abs(out[20:22] - direct[20:]).max(axis=(0, 1)) / scale) <= 1e-12
+
+
+def test_linear_step_is_more_accurate_than_cf4_on_the_stiff_gearbox():
+    """One step of the engine (:mod:`.linear_step`) and one CF4 step against 2048 CF4
+    substeps, on the baseline's matrices with a stiffness like a mesh curve's fifth
+    harmonic (10 % of the mean at 2850 Hz). CF4's exponentials freeze the stiffness, so
+    the stiff couplings lag the wrong equilibrium and its error stops falling (1.3e-6 at
+    2 us); the step's exact first-order term follows them. Measured: 1.9e-5, 1.7e-6,
+    1.1e-7, 8.5e-9 against CF4's 7.6e-5, 9.1e-6, 1.6e-6, 1.3e-6 at 16, 8, 4, 2 us."""
+    from gearctrl.simulation._engine import linear_step
+    from gearctrl.simulation._engine.system import gearbox_block
+
+    system = gearbox_block(gc.baseline()).vibration()
+    a0, a1 = system.a0, system.a1
+
+    def k(s):
+        return 3.3e8 * (1.0 + 0.1 * np.sin(2.0 * np.pi * 2850.0 * s + 0.3))
+
+    def cf4_steps(h, n):
+        t0 = np.arange(n) * h / n
+        a_c1 = a0[None] + k(t0 + cf4.C1 * h / n)[:, None, None] * a1[None]
+        a_c2 = a0[None] + k(t0 + cf4.C2 * h / n)[:, None, None] * a1[None]
+        out = np.eye(a0.shape[0])
+        for m in cf4.step_maps(a_c1, a_c2, np.full(n, h / n), expm.expm_balanced):
+            out = m @ out
+        return out
+
+    errors, cf4_errors = [], []
+    for h in (16e-6, 8e-6, 4e-6, 2e-6):
+        ref = cf4_steps(h, 2048)
+        scale = np.abs(ref).max(axis=0)
+        kbar, kdot = linear_step.moments(k(linear_step.NODES * h), h)
+        d0, d1 = expm.dyson_terms(a0, a1, np.array([h]), np.array([kbar]))
+        errors.append((np.abs(d0[0] + kdot * d1[0] - ref).max(axis=0) / scale).max())
+        cf4_errors.append((np.abs(cf4_steps(h, 1) - ref).max(axis=0) / scale).max())
+    errors, cf4_errors = np.array(errors), np.array(cf4_errors)
+    assert np.all(errors[:-1] / errors[1:] > 8.0), errors  # local order four or more
+    assert np.all(errors < cf4_errors) and errors[-1] < 1e-8, (errors, cf4_errors)
 
 
 def test_piece_rules():
@@ -190,31 +241,35 @@ def test_piece_rules():
     cut = pieces.Cuts
     starts, step, tail = np.zeros(1), 10e-6, 0.1e-6
 
+    # pieces of split intervals are at most PIECE_SHARE of the longest substep: 5 us
+    longest = 5e-6 / pieces.PIECE_SHARE
+
     def grid(times, jumps):
         c = cut(np.zeros(len(times), dtype=int), np.array(times), np.array(jumps))
-        return pieces.cut_intervals(starts, step, c, substeps=2, tail=tail, piece_step=5e-6)
+        return pieces.cut_intervals(starts, step, c, substeps=2, tail=tail,
+                                    piece_step=longest)
 
     # a jump in the middle: CF4 pieces, then the tail at the end
     g = grid([4e-6], [True])
     # (4 us before it, 5.9 us after it in two substeps of at most 5 us)
-    assert list(g.piece_kind) == [pieces.CF4, pieces.CF4, pieces.CF4, pieces.TAIL]
+    assert list(g.piece_kind) == [pieces.STEP, pieces.STEP, pieces.STEP, pieces.TAIL]
     assert math.isclose(g.piece_start[-1] + g.piece_length[-1], step)
     assert list(g.piece_at_cut) == [True, False, False, False]
     # rule 1: a kink is cut at like a jump, even within two tails of the end
     kink = grid([step - 0.15e-6], [False])
-    assert kink.split[0] and list(kink.piece_kind) == [pieces.CF4, pieces.CF4, pieces.TAIL,
+    assert kink.split[0] and list(kink.piece_kind) == [pieces.STEP, pieces.STEP, pieces.TAIL,
                                                        pieces.TAIL]
     # rules 3 and 4: a jump within two tails of the end: a short last piece of the
     # tail's kind, the piece before it ending on the jump with a tail of its own
     g = grid([step - 0.15e-6], [True])
-    assert list(g.piece_kind) == [pieces.CF4, pieces.CF4, pieces.TAIL, pieces.TAIL]
+    assert list(g.piece_kind) == [pieces.STEP, pieces.STEP, pieces.TAIL, pieces.TAIL]
     assert math.isclose(g.piece_length[-1], 0.15e-6)
     assert list(g.piece_at_cut) == [False, False, True, False]
     # lengths add up to the interval
     assert math.isclose(g.piece_length.sum(), step)
     # the step check's grid: every map of the tail's kind as two equal ones
     c = cut(np.zeros(1, dtype=int), np.array([step - 0.15e-6]), np.array([True]))
-    two = pieces.cut_intervals(starts, step, c, substeps=2, tail=tail, piece_step=5e-6,
+    two = pieces.cut_intervals(starts, step, c, substeps=2, tail=tail, piece_step=longest,
                                tail_split=2)
     assert list(two.piece_kind).count(pieces.TAIL) == 4
     assert math.isclose(two.piece_length.sum(), step)

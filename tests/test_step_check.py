@@ -32,8 +32,8 @@ def _error(res, ref):
 ])
 @pytest.mark.parametrize("longest", [5e-6, 10e-6, 20e-6])
 def test_estimate_tracks_the_records_step_error(box, cracked, monkeypatch, kwargs, longest):
-    """Measured: 0.83 to 1.09 times the record's error at 5 and 20 us (2.6e-7 to
-    2.8e-4 of the acceleration maximum). 5 us is the rule; 20 us is one substep per
+    """Measured: 0.85 to 1.04 times the record's error at 5 to 20 us (2.0e-7 to
+    1.9e-5 of the acceleration maximum). 5 us is the rule; 20 us is one substep per
     sample interval."""
     monkeypatch.setattr(step_rule, "MAX_SUBSTEP", longest)
     monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)  # the estimate alone
@@ -52,7 +52,7 @@ def test_estimate_at_a_mesh_harmonic_resonance(box, cracked, monkeypatch, harmon
     window sees is not an error that builds up elsewhere. The substeps are twice the
     rule's (10 us at most): at the rule's own, the record's error (about 1e-7 of the
     maximum) no longer falls with the substep (rounding, not stepping), and an estimate
-    of it measures nothing. Measured 1.03 and 0.95 of the error (1.04 at the third
+    of it measures nothing. Measured 1.16 and 0.91 of the error (0.82 at the third
     harmonic)."""
     monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 10e-6)
     monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)  # the estimate alone
@@ -66,11 +66,14 @@ def test_estimate_at_a_mesh_harmonic_resonance(box, cracked, monkeypatch, harmon
     assert 0.5 * true <= res.step_error <= 2.0 * true, (res.step_error, true)
 
 
-def test_transient_from_rest_is_rerun_within_target(box, cracked):
-    """The default substeps (5 us) miss the target on a transient from rest: 2.3e-6
-    of the accelerations' maximum over 4 ms. The check finds it and reruns."""
+def test_transient_from_rest_is_rerun_within_target(box, cracked, monkeypatch):
+    """A transient from rest is the hardest record for the steps (every mode starts at
+    once): at the rule's 5 us it meets the target only just (9.7e-7 of the
+    accelerations' maximum over 4 ms), at twice that it misses it (2.7e-6). The check
+    finds it and reruns."""
     kwargs = dict(duration=0.004, fs=FS, steady_state=False)
     ref = gc.simulate(box, cracked, max_substep=0.3125e-6, step_check=False, **kwargs)
+    monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 10e-6)
     unchecked = gc.simulate(box, cracked, step_check=False, **kwargs)
     assert unchecked.message == "step check off" and unchecked.step_error is None
     assert _error(unchecked, ref) > 1.5e-6
@@ -93,9 +96,11 @@ def test_rule_that_stays_too_coarse_warns(box, cracked, monkeypatch):
     assert res.step_error > 1e-6
 
 
-def test_batch_checks_its_deepest_crack(box, cracked):
+def test_batch_checks_its_deepest_crack(box, cracked, monkeypatch):
     """The batch reruns for its deepest crack as simulate of that curve alone does, so
-    that trace equals it to round-off."""
+    that trace equals it to round-off (substeps twice the rule's, which a transient from
+    rest misses the target with)."""
+    monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 10e-6)
     healthy = gc.mesh_stiffness(box.pair)
     kwargs = dict(duration=0.004, fs=FS, steady_state=False, outputs="y1_ddot")
     batch = gc.simulate_batch(box, [healthy, cracked], **kwargs)

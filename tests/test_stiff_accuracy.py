@@ -182,9 +182,10 @@ def window(box, cracked):
 def test_every_acceleration_of_simulate(box, cracked, window):
     """Both grids of simulate: a third of a sample (the steady state over 2
     revolutions steps the 5000 phases of the 3-revolution grid, 2 substeps of 3.3 us)
-    and one interval per sample (a transient: 4 substeps of 5 us). Measured 1.9e-9
-    (theta1_ddot) to 1.8e-7 (y1_ddot), and 2.6e-9 to 7.3e-7 (y1_ddot); the reference
-    at rtol 1e-11 gives the same. The former tails (one frozen exponential per stiff
+    and one interval per sample (a transient: 4 substeps of 5 us). Measured 9.1e-10
+    (theta1_ddot) to 1.2e-7 (y1_ddot), and 5.6e-9 to 2.5e-7 (y1_ddot); with the CF4
+    steps of 0.4.2 1.9e-9 to 1.8e-7 and 2.6e-9 to 7.3e-7; the reference at rtol 1e-11
+    gives the same. The former tails (one frozen exponential per stiff
     rate) left 2.0e-6 to 8.0e-6 on the transient, and 4.9e-5 of theta_b_ddot on the
     steady state, whose 3.3 us substeps gave the 1.1e8 1/s mode no tail at all."""
     steady, ref = window
@@ -198,8 +199,10 @@ def test_every_acceleration_of_simulate(box, cracked, window):
 def test_every_acceleration_on_a_coarse_curve(box):
     """A 256-point curve from samples, its jumps smoothed into steep ramps that the
     steppers cut every 0.8 us: the stiff modes lag a fast-moving stiffness there.
-    Measured 1.7e-10 (theta1_ddot) to 2.9e-7 (y1_ddot) over the first 100 samples (two
-    ramps); the former tails left up to 4.3e-4 of the shaft accelerations."""
+    Measured 2.3e-10 (theta_m_ddot) to 7.6e-7 (y1_ddot) over the first 100 samples (two
+    ramps), after the check's rerun at 2.5 us (the rule's 5 us left 6.7e-6; the CF4
+    steps of 0.4.2 9.8e-5, rerun at 1.33 us to 7.9e-7); the former tails left up to
+    4.3e-4 of the shaft accelerations."""
     healthy = gc.mesh_stiffness(box.pair)
     a = np.linspace(0, 2 * np.pi, 256, endpoint=False)
     curve = gc.MeshStiffness.from_samples(a, healthy(a), n_pinion=box.pair.n_pinion)
@@ -209,7 +212,8 @@ def test_every_acceleration_on_a_coarse_curve(box):
 
 def test_every_acceleration_of_the_loop(box, cracked, window):
     """gc.input_output_response steps its own grid (the loop's stepper and tail):
-    measured 2.7e-9 to 7.3e-7, against 2.0e-6 to 8.0e-6 with the former tails."""
+    measured 5.6e-9 to 2.5e-7 (CF4 in 0.4.2: 2.7e-9 to 7.3e-7), against 2.0e-6 to
+    8.0e-6 with the former tails."""
     steady, ref = window
     x0 = steady.states[:, 0].copy()
     x0[6:] += 2 * np.pi * box.input_speed * box.rigid_body_mode
@@ -223,7 +227,8 @@ def test_sample_just_after_a_tooth_entry(box, cracked):
     """A tooth entry 305 ns before a sample (sample 1197 of the 50 kHz record): the stiff
     couplings are still relaxing from the jump at the sample. Both steppers step that
     short last piece as one map of the tail's kind (exact for the relaxation). Measured
-    over the 20 samples: 4.1e-7 (y1_ddot), the shaft accelerations 1.1e-8 to 6.7e-8.
+    over the 20 samples with the CF4 steps of 0.4.x: 4.1e-7 (y1_ddot), the shaft
+    accelerations 1.1e-8 to 6.7e-8.
     The former frozen steps left 1.5e-6 to 5.7e-6 of the shaft accelerations, and a
     CF4 step over the 305 ns piece 6.5e-6 of theta_m_ddot's maximum at that sample."""
     j0 = 1187
@@ -246,11 +251,11 @@ def test_sample_just_after_a_tooth_entry(box, cracked):
 def test_every_acceleration_of_a_pinion_run_up(box, cracked):
     """The pinion law on a hard run-up (20 % more speed within 3 ms), against the same
     reference meshing at its own pinion angle (restarted where the angle crosses a
-    tooth entry or exit). The step rule's 4 us (a fixed angle at the 36 Hz reached)
-    left 1.2e-6 of y1_ddot; the step check saw it and reran at 2.9 us: measured
-    2.6e-8 (theta_b_ddot) to 4.4e-7 (y1_ddot), and 1.9e-7 for theta1_ddot, which the
-    full-state reference cannot resolve below 1e-5; the former tails left 2.0e-6 to
-    2.5e-5 of the shaft accelerations."""
+    tooth entry or exit). At the step rule's 4 us (a fixed angle at the 36 Hz reached):
+    measured 6.0e-8 (theta2_ddot, theta_b_ddot) to 5.3e-7 (y1_ddot), and 1.2e-7 for
+    theta1_ddot, which the full-state reference cannot resolve below 1e-5. The CF4
+    steps of 0.4.2 left 1.2e-6 of y1_ddot at 4 us, and the step check reran at 2.9 us
+    (4.4e-7); the former tails left 2.0e-6 to 2.5e-5 of the shaft accelerations."""
     steady = gc.simulate(box, cracked, revolutions=1, fs=FS)
     x0 = steady.states[:, 0].copy()
     t = np.arange(151) / FS
@@ -272,8 +277,9 @@ def test_every_acceleration_of_a_pi_speed_loop(box, cracked, mesh_angle):
     """The PI speed loop of the examples, its reference ramping by 5 % in 1.2 ms: the
     motor torque now follows the motor's speed, and the integrator is a state of the
     loop. Every acceleration, including the motor shaft's, which the feedback drives
-    directly. Measured at the nominal angle 2.8e-9 (theta1_ddot) to 8.0e-7 (y1_ddot),
-    at the pinion angle 1.7e-8 to 4.5e-7 (both laws step as the simulator)."""
+    directly. Measured at the nominal angle 6.0e-9 (theta1_ddot) to 2.6e-7 (y1_ddot),
+    at the pinion angle 8.1e-9 to 1.8e-7 (both laws step as the simulator; CF4 in
+    0.4.2: 2.8e-9 to 8.0e-7 and 1.7e-8 to 4.5e-7)."""
     import control as ct
 
     r = box.rigid_body_mode
@@ -307,8 +313,9 @@ def test_every_acceleration_just_after_a_tooth_entry(box, cracked, lag):
     still carry how the stiff mode met the jump. The CF4 step ending at the entry left
     it on a lagging equilibrium: at 30 ns theta_b_ddot came out 1.3e-5 of its maximum
     off (6.7e-6 at half the substep), at 60 ns 5.2e-7. That piece now ends with the
-    stiff tail: theta_b_ddot at the sample measured 5.1e-10 to 1.8e-8 (simulate and
-    the loop, both lags), every acceleration of either record within 6.5e-7."""
+    stiff tail: theta_b_ddot over the record measured 1.8e-8 and 7.3e-8 (simulate and
+    the loop alike, 30 and 60 ns), every acceleration of either record within 3.1e-7
+    (CF4 in 0.4.2: 6.5e-7)."""
     brk = cracked.breakpoints[1]  # [rad] the first tooth exit or entry after 0
     fast = box.replace(input_speed=brk / (2 * np.pi * (57 / FS - lag)))  # [Hz]
     x0, res, ref = _transient(fast, cracked, 70)
@@ -323,8 +330,8 @@ def test_every_acceleration_just_after_a_tooth_entry(box, cracked, lag):
 def test_every_acceleration_at_a_high_speed(box):
     """At 100 Hz the stiffness varies 3.3 times faster in time than at 30 Hz: the
     substeps shrink with the speed (a fixed angle of the pinion above 30 Hz). Measured
-    1.4e-7 (y1_ddot) for simulate and the loop alike; with the 5 us of 30 Hz both left
-    3.6e-6 of y1_ddot's maximum."""
+    6.7e-8 (theta1_ddot) at most for simulate and the loop alike (CF4 in 0.4.2: 1.4e-7
+    of y1_ddot); with the 5 us of 30 Hz CF4 left 3.6e-6 of y1_ddot's maximum."""
     fast = box.replace(input_speed=100.0)
     cracked = gc.mesh_stiffness(fast.pair, crack=gc.Crack.from_fraction(fast.pair, 1.0))
     x0, res, ref = _transient(fast, cracked, N)
@@ -344,7 +351,8 @@ def test_every_acceleration_at_a_high_speed(box):
 def test_every_acceleration_with_lighter_gears(box, lighter):
     """Gears 2 and 5 times lighter raise the mesh mode from 5.9 to 8.3 and 13.1 kHz: the
     substeps shrink with its square above 6.6 kHz (to 3.2 and 1.27 us). Measured
-    4.2e-7 and 2.3e-7 (y1_ddot); with the baseline's 5 us 3.8e-6 and 3.7e-5."""
+    1.3e-7 and 2.5e-8 (y1_ddot; CF4 in 0.4.2: 4.2e-7 and 2.3e-7); with the baseline's
+    5 us CF4 left 3.8e-6 and 3.7e-5."""
     light = box.replace(pinion_mass=box.pinion_mass / lighter,
                         gear_mass=box.gear_mass / lighter,
                         pinion_inertia=box.pinion_inertia / lighter,
@@ -356,8 +364,8 @@ def test_every_acceleration_with_lighter_gears(box, lighter):
 
 def test_max_substep_only_shortens_the_steps(box, cracked, window):
     """``max_substep`` is a tighter bound: at 2.5 us the transient comes closer to the
-    reference (measured 1.0e-7 of y1_ddot against 7.3e-7 at the default 5 us), and a
-    looser bound than the rule's changes nothing."""
+    reference (measured 6.9e-8 of the worst output against 2.5e-7 at the default 5 us),
+    and a looser bound than the rule's changes nothing."""
     steady, ref = window
     x0 = steady.states[:, 0]
 
@@ -368,7 +376,7 @@ def test_max_substep_only_shortens_the_steps(box, cracked, window):
 
     default, y_default = worst()
     fine, _ = worst(max_substep=2.5e-6)
-    assert fine < default / 4
+    assert fine < default / 2
     assert np.array_equal(worst(max_substep=20e-6)[1], y_default)
     with pytest.raises(ValueError, match="Did you mean"):
         gc.simulate(box, cracked, revolutions=1, max_substep=5.0)
@@ -383,7 +391,8 @@ def test_step_check_bounds_the_error_just_after_a_kink(box, lag):
     no substep shortened, while the step check, whose window kept the same tail, saw
     8e-8. Now every kink is cut at (the piece after it is one map of the tail's kind)
     and the check steps its window with the tail's maps split in two: the record is
-    within its reported estimate (measured 0.86 and 1.04 of it), and far within the
+    within its reported estimate (measured 0.86 and 1.04 of it with the CF4 steps of
+    0.4.x; 1.1e-8 of y1_ddot at most with the step of 0.5.0), and far within the
     1e-6 target. The reference at rtol 1e-12: at 1e-10 its own error, 1.4e-7 and
     2.8e-7 of theta2_ddot here, would hide the record's."""
     healthy = gc.mesh_stiffness(box.pair)

@@ -14,7 +14,7 @@ system; the stepping engine does the rest:
 1. **Inputs** are linear between time points, as in ``control.input_output_response``:
    the state is augmented with them and their slopes, so they enter every exponential
    exactly.
-2. **The engine** steps every sample interval exactly (CF4 substeps cut at the
+2. **The engine** steps every sample interval exactly (substeps cut at the
    stiffness jumps, a stiff tail, tabulated exponentials, a block recursion), under the
    gearbox's mesh-angle law: ``"nominal"`` in one pass (with the maps of one grid
    period when the sample grid repeats), ``"pinion"`` by iterating on the angle
@@ -356,7 +356,7 @@ def input_output_response(
     squeeze : bool, optional
         python-control's squeeze rule for the outputs.
     max_substep : float, optional
-        [s] A tighter bound on the CF4 substep than the default rule (as in
+        [s] A tighter bound on the substep than the default rule (as in
         :func:`gearctrl.simulate`). Only ever shortens the substeps.
     step_check : bool, default True
         Check the step length as :func:`gearctrl.simulate` does

@@ -1,7 +1,7 @@
 """Simulate the gearbox at constant speed: records, batches, monodromy, one revolution.
 
 :func:`simulate` and :func:`simulate_batch` compute the vibration under a time-varying
-mesh stiffness with the exact CF4 transition maps of the private engine
+mesh stiffness with the exact transition maps of the private engine
 (:mod:`gearctrl.simulation._engine`), without a general ODE solver; :func:`monodromy`
 returns the map over one period of the mesh curve (a revolution, or the hunting period
 of a gear-tooth fault), and :func:`steady_revolution` one such period of the
@@ -407,7 +407,7 @@ def _record(
         per_rev = math.ceil(float(ratio) / n_rev_period)
         if repeats:
             # the period's map is all that is needed here, and it is as accurate from
-            # long intervals of several CF4 steps: fewer maps
+            # long intervals of several steps: fewer maps
             per_rev = min(per_rev, coarse_intervals(gearbox, meshes))
         n_rev = n_rev_period * per_rev
         total = blocks(stepper(1.0 / n_rev), np.arange(n_rev) / n_rev).total()
@@ -557,7 +557,7 @@ def simulate(
         python-control's single-output responses do; True removes every axis of
         length 1 (of outputs and states), False none (``outputs`` is (n_outputs, n)).
     max_substep : float, optional
-        [s] A tighter bound on the CF4 substep than the default rule (5 us on the
+        [s] A tighter bound on the substep than the default rule (5 us on the
         baseline, shorter at speeds above 30 Hz and for a mesh mode above 6.6 kHz; see
         docs/simulation.md). Only ever shortens the substeps.
     step_check : bool, default True
@@ -613,17 +613,18 @@ def simulate(
     >>> round(float(force.mean())), round(box.static_mesh_force)  # carries M1 / R_b1
     (420, 420)
     >>> print(res.message)  # doctest: +NORMALIZE_WHITESPACE
-    step check: half the substeps change the accelerations by 7.8e-07 of their maximum
+    step check: half the substeps change the accelerations by 3.6e-07 of their maximum
     (target 1e-06)
 
-    A transient from rest (the torques applied to the undeflected gearbox) is harder
-    on the steps than the steady state; the step check finds the default substeps
-    too long and shortens them:
+    A transient from rest (the torques applied to the undeflected gearbox: every mode
+    starts at once) is harder on the steps than the steady state; at the rule's
+    substeps it is only just within the target (a record that is not is rerun with
+    shorter ones, and the message says so):
 
     >>> res = simulate(box, mesh, duration=0.004, outputs="y1_ddot", steady_state=False)
     >>> print(res.message)  # doctest: +NORMALIZE_WHITESPACE
-    step check: half the substeps change the accelerations by 6.5e-07 of their maximum
-    (target 1e-06) after shortening the substeps to 3.33 us (the step rule's 5 us left 2.1e-06)
+    step check: half the substeps change the accelerations by 9.4e-07 of their maximum
+    (target 1e-06)
     """
     _, y, x, names, check = _refined(
         gearbox,
@@ -752,7 +753,7 @@ def simulate_batch(
         output is simulated (``outputs`` (n_meshes, n)), True every axis of length 1,
         False none (``outputs`` (n_outputs, n_meshes, n)).
     max_substep : float, optional
-        [s] A tighter bound on the CF4 substep than the default rule (5 us on the
+        [s] A tighter bound on the substep than the default rule (5 us on the
         baseline, shorter at speeds above 30 Hz and for a mesh mode above 6.6 kHz; see
         docs/simulation.md). Only ever shortens the substeps.
     step_check : bool, default True
@@ -837,7 +838,7 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
     gear-tooth fault (``mesh.revolutions = n_gear / gcd(n_pinion, n_gear)``);
     ``z(t + T) = Phi z(t)`` for ``t`` a whole number of periods. It is the matrix
     whose spectral radius decides whether :func:`simulate` has a periodic steady state,
-    computed by the same maps (CF4-Magnus steps of at most 5 us, cut at the stiffness
+    computed by the same maps (steps of at most 5 us, cut at the stiffness
     jumps, see the module docstring). Its eigenvalues are the Floquet multipliers
     (see :func:`gearctrl.floquet`).
 
@@ -857,7 +858,7 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
     fs : float, optional
         [Hz] Build the period from the intervals between the sample instants of
         ``fs`` (the maps :func:`simulate` composes for its steady state at this rate).
-        Default: equal intervals of a few CF4 steps of at most 5 us. The result agrees
+        Default: equal intervals of a few steps of at most 5 us. The result agrees
         to the accuracy of the scheme either way.
 
     Returns

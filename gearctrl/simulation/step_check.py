@@ -1,6 +1,6 @@
 """The step check: is a record as accurate as the step rule promises?
 
-The CF4 substeps follow an empirical rule (5 us on the baseline, shorter at higher
+The substeps follow an empirical rule (5 us on the baseline, shorter at higher
 speeds and for a faster mesh mode; ``docs/simulation.md``), fitted to a family of
 designs. :func:`gearctrl.simulate`, :func:`gearctrl.simulate_batch` and
 :func:`gearctrl.input_output_response` therefore check every record: a window of
@@ -69,7 +69,7 @@ class StepAccuracyWarning(GearctrlWarning):
 
     :func:`gearctrl.simulate`, :func:`gearctrl.simulate_batch` and
     :func:`gearctrl.input_output_response` run a window of the record (1.5 mesh
-    periods) again with CF4 substeps half as long. When the six accelerations change
+    periods) again with substeps half as long. When the six accelerations change
     by more than ``STEP_TOLERANCE`` (1e-6) of their maximum, the record is simulated
     again with shorter substeps (fourth order: the error falls with the fourth power
     of the substep), at most twice; this warning says that even then the target was
@@ -80,7 +80,7 @@ class StepAccuracyWarning(GearctrlWarning):
     Examples
     --------
     Substeps of 100 us requested through the rule's private constant (20 times the
-    rule), with no rerun allowed, miss the target by far:
+    rule: one step per sample interval), with no rerun allowed, miss the target:
 
     >>> import warnings
     >>> import gearctrl as gc
@@ -94,13 +94,13 @@ class StepAccuracyWarning(GearctrlWarning):
     ...     warnings.simplefilter("always")
     ...     res = gc.simulate(box, mesh, revolutions=1, outputs="y1")
     >>> step_rule.MAX_SUBSTEP, step_check.MAX_REFINEMENTS = saved
-    >>> caught[0].category.__name__, res.step_error > 1e-5
+    >>> caught[0].category.__name__, res.step_error > 1e-6
     ('StepAccuracyWarning', True)
     """
 
 
 def check_max_substep(value: object) -> float:
-    """[s] A user's bound on the CF4 substep: positive, and in seconds.
+    """[s] A user's bound on the substep: positive, and in seconds.
 
     >>> check_max_substep(2.5e-6)  # [s]
     2.5e-06
@@ -112,7 +112,7 @@ def check_max_substep(value: object) -> float:
     value = check_positive("max_substep", value)
     if value > 1e-3:
         raise ValueError(
-            f"max_substep is in seconds and bounds the CF4 substep (5 us by default); got "
+            f"max_substep is in seconds and bounds the substep (5 us by default); got "
             f"{value:g} s. Did you mean {value:g} us, i.e. max_substep={value * 1e-6:g}?"
         )
     return value

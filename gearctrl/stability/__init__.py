@@ -7,8 +7,9 @@ decide whether a mesh speed pumps energy into a mode (the theory is in
 - :func:`floquet` takes the monodromy matrix from the simulator
   (:func:`gearctrl.simulation.monodromy`, rigid rotation removed: 10 multipliers for the 6-DOF
   model) and returns a :class:`FloquetResult`.
-- :func:`monodromy_matrix` is the same fourth-order commutator-free Magnus scheme (CF4)
-  for any periodic ``x' = A(t) x``: the reference the gearbox path is checked against,
+- :func:`monodromy_matrix` is the fourth-order commutator-free Magnus scheme (CF4, the
+  engine's scheme for pieces of odd lengths) for any periodic ``x' = A(t) x``: the
+  reference the gearbox path is checked against,
   and the tool for small models such as the Mathieu oscillator.
 - :func:`speed_sweep` tabulates over input speeds the largest multiplier, the RMS
   dynamic transmission error, the dynamic load factor and the response at the mesh

@@ -12,8 +12,8 @@ first tongue of a mode at ``w_n`` lies near mesh frequencies ``2 w_n / j``).
 - :func:`floquet` takes the monodromy matrix from the simulator
   (:func:`gearctrl.simulation.monodromy`, rigid rotation removed: 10 multipliers for the
   6-DOF model) and returns a :class:`FloquetResult`.
-- :func:`monodromy_matrix` is the same fourth-order commutator-free Magnus scheme (CF4,
-  the coefficients of the shared engine) for any periodic ``x' = A(t) x``: the reference
+- :func:`monodromy_matrix` is the fourth-order commutator-free Magnus scheme (CF4, the
+  coefficients of the shared engine) for any periodic ``x' = A(t) x``: the reference
   the gearbox path is checked against, and the tool for small models such as the
   Mathieu oscillator.
 
@@ -342,7 +342,7 @@ def floquet(
         Mesh stiffness curve of this gear pair (one revolution or a hunting period).
     fs : float, optional
         [Hz] Build the period from the sample intervals at this rate (as
-        :func:`gearctrl.simulation.simulate` does); default CF4 steps of at most 10 us.
+        :func:`gearctrl.simulation.simulate` does); default steps of at most 10 us.
     tol : float, default 1e-9
         ``stable`` demands ``max |mu| < 1 - tol``.
 

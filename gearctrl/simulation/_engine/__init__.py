@@ -2,7 +2,9 @@
 
 One grid of pieces per sample interval, one map builder, one block recursion:
 
-- :mod:`.cf4`: the fourth-order commutator-free Magnus scheme (nodes, weights, substeps);
+- :mod:`.linear_step`: the step (exact at the step's mean stiffness, to first order in
+  its trend; its nodes and moments);
+- :mod:`.cf4`: the fourth-order commutator-free Magnus scheme (pieces of other lengths);
 - :mod:`.expm`: the batched Pade exponential and the tables in the stiffness;
 - :mod:`.system`: the affine systems stepped (the gearbox block with its rigid rotation
   apart, a loop, their inputs), the one static-deflection shift;

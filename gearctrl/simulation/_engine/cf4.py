@@ -9,9 +9,11 @@ the weights ``A1 + A2 = 1/2``: each exponential covers half a step of the averag
 matrix, and the pair reproduces the Magnus expansion to O(h**5) per step without
 commutators. Exact for a constant ``A``, stable for any.
 
-This is the only place the scheme is written; every stepper of the package (the
-simulators, the loops, the Floquet analysis) takes its coefficients from here, and
-:mod:`.pieces` says how many steps an interval takes.
+This is the only place the scheme is written. The engine steps its substeps with the
+linear step (:mod:`.linear_step`) and takes CF4 for the pieces of other lengths (cut at
+jumps, at a sampled curve's steep ramps, at controller ticks), whose block exponential
+would take about five times as long as CF4's two; the general monodromy of
+:func:`gearctrl.stability.monodromy_matrix` steps any ``A(t)`` with it.
 """
 
 from __future__ import annotations

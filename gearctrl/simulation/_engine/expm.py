@@ -5,8 +5,9 @@
 - :class:`ExpTable`: ``exp(tau (A0 + kappa A1))`` for many scalars ``kappa``,
   interpolated on Chebyshev points (an entire function of one scalar), checked to
   :data:`INTERP_TOL`.
-- :class:`TailTable`: the map over the stiff tail, exact to first order in the
-  stiffness slope (a Van Loan block exponential).
+- :class:`LinearTable`: the map of a step or a stiff tail, exact in the mean
+  stiffness and to first order in its slope (a Van Loan block exponential, tabulated
+  as :class:`ExpTable` tabulates one exponential).
 - :class:`Tables`: one table per length over the stiffness range of a schedule, kept
   for every chunk, pass and rerun of one simulation.
 
@@ -24,7 +25,7 @@ import scipy.linalg
 
 from .cf4 import A1, A2
 
-__all__ = ["INTERP_TOL", "cheb_weights", "ExpTable", "TailTable", "Tables", "DirectTables",
+__all__ = ["INTERP_TOL", "cheb_weights", "ExpTable", "LinearTable", "Tables", "DirectTables",
            "dyson_terms",
            "expm", "expm_balanced"]
 
@@ -95,7 +96,7 @@ class ExpTable:
             # inputs) differ by orders of magnitude in size. A column thirty decades below
             # the largest is zero to the map (the slope of an input in the tail's
             # first-order part, say): its digits are rounding, judged by nothing
-            scale = np.abs(table).max(axis=(0, 1))
+            scale = self._scale(np.abs(table).max(axis=(0, 1)))
             scale = np.maximum(scale, 1e-30 * scale.max())
             scale[scale == 0.0] = 1.0
             err = (np.abs(approx - check).max(axis=(0, 1)) / scale).max()
@@ -111,6 +112,10 @@ class ExpTable:
 
     def _kappa(self, x: np.ndarray) -> np.ndarray:
         return 0.5 * (self.lo + self.hi) + 0.5 * (self.hi - self.lo) * x
+
+    def _scale(self, size: np.ndarray) -> np.ndarray:
+        """What the interpolation error of each column is measured against: its size."""
+        return size
 
     def _exp(self, kappa: np.ndarray) -> np.ndarray:
         return expm_balanced(self.tau * (self.a0[None] + kappa[:, None, None] * self.a1[None]))
@@ -138,7 +143,7 @@ def dyson_terms(a0: np.ndarray, a1: np.ndarray, tau: float | np.ndarray,
                  kappa: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``T0, T1`` (n, N, N) of the map over ``tau`` [s] with the stiffness
     ``kappa + (s - tau / 2) kdot``: ``T0 + kdot T1`` to first order (see
-    :class:`TailTable`). ``tau`` is one length or one per ``kappa``."""
+    :class:`LinearTable`). ``tau`` is one length or one per ``kappa``."""
     size = a0.shape[0]
     tau = np.broadcast_to(np.asarray(tau, dtype=float), kappa.shape)
     a = a0[None] + kappa[:, None, None] * a1[None]
@@ -153,53 +158,56 @@ def dyson_terms(a0: np.ndarray, a1: np.ndarray, tau: float | np.ndarray,
     return full[:, :size, :size], t1
 
 
-class TailTable(ExpTable):
-    """The map over the tail that ends a sample interval, exact to first order in the
-    stiffness slope across it.
+class LinearTable(ExpTable):
+    """The map over ``tau`` [s] of a stiffness ``k(s) = kbar + (s - tau / 2) kdot``,
+    exact to first order in the slope ``kdot`` [N/m per s]: the engine's step
+    (:mod:`~.linear_step`) and the stiff tail that ends a sample interval.
 
-    Over the ``length`` [s] of the tail (:func:`~.pieces.stiff_tail`, about 90 ns on the
-    baseline) the stiffness is ``k(s) = kbar + (s - length / 2) kdot``. The map is the time-ordered
-    exponential, to first order in ``kdot`` (the Dyson series):
-    ``T0 + kdot T1`` with ``T0 = exp(length A(kbar))`` and
-    ``T1 = int_0^length exp((length - s) A) A1 exp(s A) (s - length / 2) ds``. Both come
-    from one exponential of the block-triangular ``[[A, A1, 0], [0, A, I], [0, 0, A]]``
-    (Van Loan 1978): its blocks (1, 2) and (1, 3) are that integral without and with the
-    weight ``s``. The first order is what places each stiff mode on its equilibrium as
-    it lags the moving stiffness, physically by ``1 / rate``; frozen steps would put it
-    on the equilibrium of the stiffness they hold. Over 0.1 us the stiffness moves by
-    < 1e-4 of itself even on a steep ramp, so the neglected second order is < 1e-8 of the
-    map. ``T0`` and ``T1`` are entire in ``kbar`` and tabulated together on Chebyshev
-    points, as :class:`ExpTable` does for one exponential.
+    The map is the time-ordered exponential, to first order in ``kdot`` (the Dyson
+    series): ``T0 + kdot T1`` with ``T0 = exp(tau A(kbar))`` and
+    ``T1 = int_0^tau exp((tau - s) A) A1 exp(s A) (s - tau / 2) ds``. Both come from
+    one exponential of the block-triangular ``[[A, A1, 0], [0, A, I], [0, 0, A]]``
+    (Van Loan 1978): its blocks (1, 2) and (1, 3) are that integral without and with
+    the weight ``s``. The first order is what places each stiff mode on its
+    equilibrium as it lags the moving stiffness, physically by ``1 / rate``; frozen
+    exponentials would put it on the equilibrium of the stiffness they hold. ``T0`` and
+    ``T1`` are entire in ``kbar`` and tabulated together on Chebyshev points, as
+    :class:`ExpTable` does for one exponential.
     """
+
+    def _scale(self, size: np.ndarray) -> np.ndarray:
+        """``T0``'s columns against their size; ``T1``'s against what they add to the
+        map at the steepest slope a step can have, the whole stiffness range within
+        ``tau`` (``T0``'s size ``* tau / (hi - lo)``), if that is larger: ``T1`` is the
+        small difference of two Van Loan blocks (about ``tau * rate / 6`` of them for a
+        slow mode), so over a short step its own digits are rounding."""
+        n = self.a0.shape[0]
+        t1 = np.maximum(size[n:], size[:n] * self.tau / (self.hi - self.lo))
+        return np.concatenate([size[:n], t1])
 
     def _exp(self, kappa: np.ndarray) -> np.ndarray:
         """``[T0 | T1]`` (n, N, 2N) at stiffness values ``kappa`` (n,)."""
         return np.concatenate(dyson_terms(self.a0, self.a1, self.tau, kappa), axis=2)
 
-    def maps(self, length: np.ndarray, k_first: np.ndarray, k_last: np.ndarray) -> np.ndarray:
-        """Maps (n, N, N) of pieces of the tail's kind: ``length`` [s] each, and the
-        stiffness at a quarter (``k_first``) and three quarters (``k_last``) of each,
-        whose mean and slope are the centre value and slope of a linear stiffness.
-
-        Pieces as long as the tail come from the table; others (a short last piece
-        after a jump) from :func:`dyson_terms` directly.
-        """
-        k_first, k_last = np.asarray(k_first, dtype=float), np.asarray(k_last, dtype=float)
-        length = np.broadcast_to(np.asarray(length, dtype=float), k_first.shape)
-        kbar = 0.5 * (k_first + k_last)
-        kdot = (k_last - k_first) / (0.5 * length)  # [N/m per s]
+    def maps(self, length: np.ndarray, kbar: np.ndarray, kdot: np.ndarray) -> np.ndarray:
+        """Maps (n, N, N) of pieces ``length`` [s] long with the mean stiffness ``kbar``
+        [N/m] and slope ``kdot`` [N/m per s] over each: pieces of the table's length
+        from the table, others (a short last piece after a jump) from
+        :func:`dyson_terms` directly."""
+        kbar, kdot = np.asarray(kbar, dtype=float), np.asarray(kdot, dtype=float)
+        length = np.broadcast_to(np.asarray(length, dtype=float), kbar.shape)
         whole = np.abs(length - self.tau) <= 1e-9 * self.tau
         out = np.empty((kbar.size, *self.a0.shape))
         if whole.any():
-            out[whole] = self._product(kbar[whole], kdot[whole])
+            out[whole] = self.linear(kbar[whole], kdot[whole])
         if not whole.all():
             d0, d1 = dyson_terms(self.a0, self.a1, length[~whole], kbar[~whole])
             out[~whole] = d0 + kdot[~whole, None, None] * d1
         return out
 
-    def _product(self, kbar: np.ndarray, kdot: np.ndarray) -> np.ndarray:
-        """``T0 + kdot T1`` (n, N, N) from the table, at centre stiffnesses ``kbar``
-        and slopes ``kdot`` [N/m per s]."""
+    def linear(self, kbar: np.ndarray, kdot: np.ndarray) -> np.ndarray:
+        """``T0 + kdot T1`` (n, N, N) from the table, at mean stiffnesses ``kbar``
+        [N/m] and slopes ``kdot`` [N/m per s] (n,)."""
         size = self.a0.shape[0]
         if self.nodes is None:  # one stiffness value, or the direct fall-back
             both = self(kbar)
@@ -325,8 +333,8 @@ class Tables:
     stepped (the reduced gearbox, or a loop with its augmented inputs); ``k_range``
     [N/m]: the smallest and largest stiffness a schedule can give. A CF4 exponential
     takes ``kappa = 2 (A2 k1 + A1 k2)``, whose weights ``A1 < 0 < A2`` stretch its range
-    beyond ``k_range``; the tail's table takes stiffness values themselves. A table
-    spans its whole range at once, so it serves every chunk of a record, every pass of
+    beyond ``k_range``; a linear table takes the step's mean, which lies within it. A
+    table spans its whole range at once, so it serves every chunk of a record, every pass of
     an iteration, every case of a batch, and, through a cache of the process keyed by
     the matrices, every later simulation of the same system.
     """
@@ -354,12 +362,12 @@ class Tables:
                 _CACHE.popitem(last=False)
         return table
 
-    def get(self, tau: float, *values: np.ndarray, tail: bool = False) -> ExpTable:
-        """The table of length ``tau`` [s] (the tail's kind with ``tail``) that holds
-        every value of ``values`` [N/m]."""
-        kind = TailTable if tail else ExpTable
+    def get(self, tau: float, *values: np.ndarray, linear: bool = False) -> ExpTable:
+        """The table of length ``tau`` [s] that holds every value of ``values`` [N/m]:
+        a CF4 exponential's, or with ``linear`` a :class:`LinearTable`."""
+        kind = LinearTable if linear else ExpTable
         k_min, k_max = self.k_range
-        if tail:
+        if linear:
             lo, hi = k_min, k_max
         else:
             lo = min(2 * (A2 * k_min + A1 * k_max), k_min)
@@ -389,25 +397,19 @@ class _DirectExp:
         a = self.tau * (self.a0[None] + kappa.ravel()[:, None, None] * self.a1[None])
         return expm_balanced(a).reshape(*kappa.shape, *self.a0.shape)
 
-    def maps(self, length: np.ndarray, k_first: np.ndarray, k_last: np.ndarray) -> np.ndarray:
-        """The tail's maps, as :meth:`TailTable.maps` gives them."""
-        k_first, k_last = np.asarray(k_first, dtype=float), np.asarray(k_last, dtype=float)
-        length = np.broadcast_to(np.asarray(length, dtype=float), k_first.shape)
-        kbar = 0.5 * (k_first + k_last)
-        kdot = (k_last - k_first) / (0.5 * length)
-        d0, d1 = dyson_terms(self.a0, self.a1, length, kbar)
-        return d0 + kdot[:, None, None] * d1
-
 
 class DirectTables:
-    """:class:`Tables`' interface for intervals of a length met once: the CF4
-    exponentials computed directly, the tail's maps (whose length the stiff rates fix,
-    not the interval) from ``tables``."""
+    """:class:`Tables`' interface for intervals of a length met once: their steps are
+    CF4 steps exponentiated directly (``direct``: no table of their length pays), the
+    tail's maps (whose length the stiff rates fix, not the interval) come from
+    ``tables``."""
+
+    direct = True
 
     def __init__(self, a0: np.ndarray, a1: np.ndarray, tables: Tables):
         self.a0, self.a1, self.tables = a0, a1, tables
 
-    def get(self, tau: float, *values: np.ndarray, tail: bool = False) -> object:
-        if tail:
-            return self.tables.get(tau, *values, tail=True)
+    def get(self, tau: float, *values: np.ndarray, linear: bool = False) -> object:
+        if linear:
+            return self.tables.get(tau, *values, linear=True)
         return _DirectExp(self.a0, self.a1, tau)

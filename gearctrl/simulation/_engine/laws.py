@@ -159,7 +159,7 @@ def _solve_nominal(problem: LoopProblem, stepper_at: StepperAt) -> LoopSolution:
     period = grid_period(problem.t, box.input_speed, int(problem.mesh.revolutions))
     z, _ = problem.propagate(stepper, aug, problem.t, problem.w, problem.z0, schedule, period)
     return LoopSolution(z, schedule.stiffness(problem.t)[0], stepper, aug, schedule,
-                        "exact CF4 discretisation")
+                        "exact discretisation")
 
 
 def _solve_pinion(problem: LoopProblem, stepper_at: StepperAt) -> LoopSolution:

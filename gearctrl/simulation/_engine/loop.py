@@ -66,7 +66,9 @@ def period_maps(stepper: Stepper, t0: float, schedule: object, period: int,
     """
     q, p = period, periods
     fine = stepper.divided(p) if p > 1 else stepper
-    if p == 1 or fine.cost() + p - 1 >= stepper.cost():
+    # at equal counts the short intervals win: an interval cut at a jump is stepped in
+    # pieces of odd lengths, exponentiated one by one, and a short one has fewer
+    if p == 1 or fine.cost() + p - 1 > stepper.cost():
         return stepper.maps(t0 + stepper.step * np.arange(q), schedule).base
     sub = fine.maps(t0 + fine.step * np.arange(q), schedule).base
     first = (p * np.arange(q)) % q  # the short interval each sample interval starts with

@@ -1,11 +1,13 @@
 """Transition maps of the piece grid: one builder for every simulator.
 
-The map of an interval is the product, in time order, of the maps of its pieces: a CF4
-step is two exponentials of the affine matrix at one scalar stiffness each
-(:func:`~.cf4.kappas`), a piece of the tail's kind one map exact to first order in the
-stiffness slope. Exponentials of a length that recurs (the substep of unsplit
-intervals, the tail) come from :class:`~.expm.Tables`; the others (pieces cut at jumps)
-from the batched Pade exponential.
+The map of an interval is the product, in time order, of the maps of its pieces. A
+step of the substep is the linear step (:mod:`.linear_step`: exact at the step's mean
+stiffness and to first order in its trend, one interpolation of its table); a step of
+another length (a piece cut at a jump or inside a steep ramp) is a CF4 step on the same
+mean and trend, two exponentials of the affine matrix at one scalar stiffness each
+(:func:`~.cf4.kappas`), from a table of that length when it recurs, else from the
+batched Pade exponential; a piece of the tail's kind is one map exact to first order in
+the stiffness slope, from the tail's table.
 
 Several cases (a batch of curves) share the grid: where a case's stiffness values
 agree with the first case's (a cracked tooth out of contact), its maps are not
@@ -21,9 +23,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cf4 import NODES, kappas
+from . import cf4
 from .expm import Tables, expm_balanced
-from .pieces import CF4, TAIL, Pieces
+from .linear_step import NODES, line_nodes, moments
+from .pieces import STEP, Pieces
 
 __all__ = ["MapSet", "build_maps", "TAIL_POINTS"]
 
@@ -31,6 +34,9 @@ TAIL_POINTS = np.array([0.25, 0.75])
 """Where the stiffness is read in a piece of the tail's kind (shares of its length):
 the mean and the slope of these two values are the centre value and slope of a linear
 stiffness, which is all the first-order map needs."""
+
+_TAIL_SHARES = np.array([0.25, 0.75, 0.5])
+"""A tail piece's points in the piece grid's one array of values (the middle unused)."""
 
 _SAME_RTOL = 1e-13
 """Stiffness values this close (relative) to the first case's reuse its maps: the maps
@@ -115,10 +121,11 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
     base = np.empty((n, size, size))
     overrides = []
 
-    # unsplit intervals: stiffness at 2 m Gauss nodes, then at a quarter and three
+    # unsplit intervals: stiffness at 3 m Gauss nodes, then at a quarter and three
     # quarters of the tail
     regular = np.flatnonzero(~pieces.split)
     parts = pieces.tail_split
+    n_nodes = NODES.size
     tail_mid = (pieces.step - tail + tail * ((np.arange(parts)[:, None] + TAIL_POINTS[None, :])
                                              / parts).ravel()) if tail else np.empty(0)
     offsets = np.concatenate([(np.arange(m)[:, None] + NODES[None, :]).ravel() * h, tail_mid])
@@ -130,38 +137,33 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
     if line is not None:
         n_c, n_r = k_reg.shape[:2]
         lo = pieces.starts[regular][:, None] + np.arange(m)[None, :] * h  # (n_reg, m)
-        nodes = k_reg[:, :, :2 * m].reshape(n_c, n_r, m, 2)
+        nodes = k_reg[:, :, :n_nodes * m].reshape(n_c, n_r, m, n_nodes)
         line(nodes, lo, lo + h, NODES)
-        k_reg[:, :, :2 * m] = nodes.reshape(n_c, n_r, 2 * m)
+        k_reg[:, :, :n_nodes * m] = nodes.reshape(n_c, n_r, n_nodes * m)
         if tail:
             lo = (pieces.starts[regular][:, None] + (pieces.step - tail)
                   + np.arange(parts)[None, :] * (tail / parts))  # (n_reg, parts)
-            ends = k_reg[:, :, 2 * m:].reshape(n_c, n_r, parts, 2)
+            ends = k_reg[:, :, n_nodes * m:].reshape(n_c, n_r, parts, 2)
             line(ends, lo, lo + tail / parts, TAIL_POINTS)
-            k_reg[:, :, 2 * m:] = ends.reshape(n_c, n_r, 2 * parts)
+            k_reg[:, :, n_nodes * m:] = ends.reshape(n_c, n_r, 2 * parts)
     work_reg = _work_list(k_reg)
     rc, ri = np.nonzero(work_reg)
-    kr = k_reg[rc, ri]  # (n_work, 2 m (+ 2 with a tail))
+    kr = k_reg[rc, ri]  # (n_work, 3 m (+ 2 per tail part))
     del k_reg
     repeat = None
     if repeats and kr.shape[0] > 1:
         first_u, repeat = _unique_rows(kr, float(np.abs(kr).max()) * _REPEAT_QUANTUM)
         kr = kr[first_u]
-    # Gauss nodes alternate C1, C2 along the offsets: even columns are C1, odd ones C2
-    kap_cf4 = kappas(kr[:, 0:2 * m:2], kr[:, 1:2 * m:2])  # 2 x (n_work, m)
     if ri.size:
-        table = tables.get(0.5 * h, *kap_cf4)
+        kbar, kdot = moments(kr[:, :n_nodes * m].reshape(-1, m, n_nodes), h)  # (n_work, m)
         prod = None
-        for j in range(m):
-            # both exponentials of a substep from one interpolation
-            pair = table(np.stack([kap_cf4[0][:, j], kap_cf4[1][:, j]]))
-            # later exponentials multiply from the left
-            prod = pair[0] if prod is None else pair[0] @ prod
-            prod = pair[1] @ prod
+        for j in range(m):  # later maps multiply from the left
+            step_map = _step_maps(a0, a1, tables, np.full(kbar.shape[0], h), kbar[:, j],
+                                  kdot[:, j], h)
+            prod = step_map if prod is None else step_map @ prod
         for q in range(parts if tail else 0):  # the tail, as `parts` equal maps
-            k_in = kr[:, 2 * m + 2 * q:2 * m + 2 * q + 2]
-            tail_map = tables.get(tail / parts, 0.5 * (k_in[:, 0] + k_in[:, 1]),
-                                  tail=True).maps(tail / parts, k_in[:, 0], k_in[:, 1])
+            k_in = kr[:, n_nodes * m + 2 * q:n_nodes * m + 2 * q + 2]
+            tail_map = _tail_maps(tables, tail / parts, tail / parts, k_in)
             prod = tail_map if prod is None else tail_map @ prod
         if repeat is not None:
             prod = prod[repeat]
@@ -176,15 +178,17 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
     if owner.size:
         kind = pieces.piece_kind
         ps, pl = pieces.piece_start, pieces.piece_length
-        cf4 = kind == CF4
-        points = ps[:, None] + np.where(cf4[:, None], NODES[None, :],
-                                        TAIL_POINTS[None, :]) * pl[:, None]
-        k_pc = schedule.stiffness(points, intervals[owner][:, None])  # (C, n_pieces, 2)
+        steps = kind == STEP
+        # a step's value at its three Gauss nodes, a tail's at a quarter and three
+        # quarters of it (and its middle, unused: one array for both kinds)
+        shares = np.where(steps[:, None], NODES[None, :], _TAIL_SHARES[None, :])
+        k_pc = schedule.stiffness(ps[:, None] + shares * pl[:, None],
+                                  intervals[owner][:, None])  # (C, n_pieces, 3)
         if line is not None:
-            for sel, shares in ((cf4, NODES), (~cf4, TAIL_POINTS)):
+            for sel, at in ((steps, NODES), (~steps, _TAIL_SHARES)):
                 if sel.any():
                     values = k_pc[:, sel]
-                    line(values, ps[sel], ps[sel] + pl[sel], shares)
+                    line(values, ps[sel], ps[sel] + pl[sel], at)
                     k_pc[:, sel] = values
         # pieces are sorted by interval: `first` marks where each interval's run
         # begins, `group` numbers the intervals, `rank` is a piece's place in its run
@@ -193,42 +197,32 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
         n_group = int(group[-1]) + 1
         rank = np.arange(owner.size) - np.flatnonzero(first)[group]
         # whole intervals compare in the work list: pad their pieces to one length
-        padded = np.zeros((n_case, n_group, int(rank.max()) + 1, 2))
+        padded = np.zeros((n_case, n_group, int(rank.max()) + 1, n_nodes))
         padded[:, group, rank] = k_pc
         work_grp = _work_list(padded)  # (C, n_group)
         pc, pi = np.nonzero(work_grp[:, group])
         e_pc = np.empty((pc.size, size, size))
-        sel = cf4[pi]
+        sel = steps[pi]
         if sel.any():
-            c, i = pc[sel], pi[sel]
-            ka, kb = kappas(k_pc[c, i, 0], k_pc[c, i, 1])
-            tau = 0.5 * pl[i]
-            whole = np.abs(tau - 0.5 * h) <= 1e-12 * h
-            e = np.empty((c.size, size, size))
-            if whole.any():  # pieces of the tabulated substep
-                table = tables.get(0.5 * h, ka[whole], kb[whole])
-                e[whole] = table(kb[whole]) @ table(ka[whole])
-            rest = ~whole
-            if rest.any():
-                tau_r, ka_r, kb_r = tau[rest], ka[rest], kb[rest]
-                same = None
-                if repeats:
-                    # a piece that repeats one of another revolution (same length and
-                    # stiffness to round-off) shares its map; lengths compare relative to
-                    # themselves (steps of 2**-32 in log2), so a short piece only meets
-                    # its own length
-                    key = np.column_stack([np.log2(tau_r) * 2.0**32, np.column_stack(
-                        [ka_r, kb_r]) / (float(np.abs([ka_r, kb_r]).max()) * _REPEAT_QUANTUM)])
-                    first_u, same = _unique_rows(key, 1.0)
-                    tau_r, ka_r, kb_r = tau_r[first_u], ka_r[first_u], kb_r[first_u]
-                e_r = _rest_exponentials(a0, a1, tables, tau_r, ka_r, kb_r)
-                e[rest] = e_r if same is None else e_r[same]
-            e_pc[sel] = e
-        sel = kind[pi] == TAIL
+            values = k_pc[pc[sel], pi[sel]]
+            length = pl[pi[sel]]
+            same = None
+            if repeats:
+                # a piece that repeats one of another revolution (same length and
+                # stiffness to round-off) shares its map; lengths compare relative to
+                # themselves (steps of 2**-32 in log2), so a short piece only meets
+                # its own length
+                key = np.column_stack([np.log2(length) * 2.0**32, values / (
+                    float(np.abs(values).max()) * _REPEAT_QUANTUM)])
+                first_u, same = _unique_rows(key, 1.0)
+                values, length = values[first_u], length[first_u]
+            kbar, kdot = moments(values, length)
+            e = _step_maps(a0, a1, tables, length, kbar, kdot, h)
+            e_pc[sel] = e if same is None else e[same]
+        sel = ~steps[pi]
         if sel.any():
-            k_in = k_pc[pc[sel], pi[sel]]
-            e_pc[sel] = tables.get(tail / parts, k_in.mean(axis=-1), tail=True).maps(
-                pl[pi[sel]], k_in[:, 0], k_in[:, 1])
+            e_pc[sel] = _tail_maps(tables, tail / parts, pl[pi[sel]],
+                                   k_pc[pc[sel], pi[sel], :2])
         # one product per (case, interval) pair of the work list
         pair_c, pair_g = np.nonzero(work_grp)
         pair_id = np.full((n_case, n_group), -1)
@@ -264,33 +258,69 @@ def _compose_keeping_cuts(e: np.ndarray, group: np.ndarray, rank: np.ndarray,
     return out, (pieces.piece_owner[pi][at_cut], ends[at_cut], partial)
 
 
-def _rest_exponentials(a0: np.ndarray, a1: np.ndarray, tables: Tables, tau: np.ndarray,
-                       ka: np.ndarray, kb: np.ndarray) -> np.ndarray:
-    """The CF4 step maps (n, N, N) of pieces of other lengths than the substep.
+def _tail_maps(tables: Tables, tail: float, length: np.ndarray | float,
+               k_in: np.ndarray) -> np.ndarray:
+    """Maps (n, N, N) of pieces of the tail's kind, ``length`` [s] long, from the
+    stiffness ``k_in`` (n, 2) at a quarter and three quarters of each (their mean and
+    slope are those of a linear stiffness); ``tail`` [s]: the tabulated length."""
+    length = np.broadcast_to(np.asarray(length, dtype=float), k_in.shape[:1])
+    kbar = 0.5 * (k_in[:, 0] + k_in[:, 1])
+    kdot = (k_in[:, 1] - k_in[:, 0]) / (0.5 * length)  # [N/m per s]
+    return tables.get(tail, kbar, linear=True).maps(length, kbar, kdot)
 
-    A length met by at least :data:`_TABLE_MIN` pieces (the equal parts a sampled
-    curve's steep ramps are cut into, one ramp per tooth entry at a constant speed) is
-    interpolated from a table of that length: its build (a few dozen exponentials, kept
-    for later passes and simulations) costs less than the pieces' own. Other lengths
-    (the pieces before and after a jump) are exponentiated directly.
+
+def _step_maps(a0: np.ndarray, a1: np.ndarray, tables: Tables, length: np.ndarray,
+               kbar: np.ndarray, kdot: np.ndarray, h: float) -> np.ndarray:
+    """The maps (n, N, N) of steps ``length`` [s] (n,) long with the mean stiffness
+    ``kbar`` [N/m] and trend ``kdot`` [N/m per s] over each.
+
+    Steps of the substep ``h`` [s], the length of nearly every step, are the engine's
+    step (:mod:`.linear_step`) from its table. The other lengths (the pieces before
+    and after a jump, a steep ramp's parts, every length of an interval met once) take
+    a CF4 step on the same mean and trend, two exponentials of the state matrix (the
+    step's 3N x 3N block exponential takes about five times as long for a batch of such
+    pieces, and a table of it pays only for a length met many times): from a table of
+    that length when at least
+    :data:`_TABLE_MIN` pieces share it (a sampled curve's steep ramps are cut into
+    equal parts, one ramp per tooth entry at a constant speed), else directly. Either
+    way the same CF4 step, to the tables' 1e-10, so a piece's map does not depend on
+    how many others share its length.
     """
-    out = np.empty((tau.size, *a0.shape))
-    # lengths equal to 1e-12 of themselves share a table of the first one's length:
-    # differences of cut times round at ~1e-17 s, and the map moves by at most the
-    # relative change of its length (x exp(-x) <= 1/e on the decaying modes)
-    _, group = np.unique(np.round(np.log2(tau) * 2.0**40), return_inverse=True)
+    out = np.empty((length.size, *a0.shape))
+    substep = np.abs(length - h) <= 1e-12 * h
+    if getattr(tables, "direct", False):
+        substep[:] = False  # an interval met once: no table of its substep either
+    if substep.any():
+        table = tables.get(h, kbar[substep], linear=True)
+        out[substep] = table.linear(kbar[substep], kdot[substep])
+    rest = np.flatnonzero(~substep)
+    if not rest.size:
+        return out
+    tau = 0.5 * length[rest]  # each CF4 exponential covers half the step
+    ka, kb = cf4.kappas(*np.moveaxis(line_nodes(kbar[rest], kdot[rest], length[rest],
+                                                cf4.NODES), -1, 0))
+    _, group = np.unique(_length_key(tau), return_inverse=True)
     group = group.ravel()
     counts = np.bincount(group)
     for g in np.flatnonzero(counts >= _TABLE_MIN):
         sel = np.flatnonzero(group == g)
         table = tables.get(float(tau[sel[0]]), ka[sel], kb[sel])
         # ka is applied first (the right factor), as kappas orders them
-        out[sel] = table(kb[sel]) @ table(ka[sel])
+        out[rest[sel]] = table(kb[sel]) @ table(ka[sel])
     direct = np.flatnonzero(counts[group] < _TABLE_MIN)
     if direct.size:
         t, a, b = tau[direct], ka[direct], kb[direct]
-        out[direct] = _exp(a0, a1, t, b) @ _exp(a0, a1, t, a)
+        out[rest[direct]] = _exp(a0, a1, t, b) @ _exp(a0, a1, t, a)
     return out
+
+
+def _length_key(length: np.ndarray) -> np.ndarray:
+    """Lengths equal to 1e-9 of themselves share a table of the first one's length: the
+    cut times they are differences of round at ~1e-17 s early in a record and ~1e-16 s
+    after a second (1e-10 of a piece of 1 us), and a map moves by at most the relative
+    change of its length (``x exp(-x) <= 1/e`` on the decaying modes), far below the
+    step's own error."""
+    return np.round(np.log2(length) * 2.0**30)
 
 
 def _exp(a0: np.ndarray, a1: np.ndarray, tau: np.ndarray, kappa: np.ndarray) -> np.ndarray:

@@ -1,10 +1,12 @@
 """The piece grid: how every sample interval is cut and stepped.
 
 Every simulator steps intervals of one length ``step`` [s] (the sample interval, or a
-fraction of it). An interval without a cut takes ``substeps`` equal CF4 steps and ends
-with the stiff tail. An interval with cuts inside (stiffness jumps at tooth entries and
-exits, kinks and steep ramps of a sampled curve; later controller ticks and switching
-instants) is cut into pieces there, each stepped by CF4, with these rules:
+fraction of it). An interval without a cut takes ``substeps`` equal steps (the linear
+step, :mod:`.linear_step`) and ends with the stiff tail. An interval with cuts inside
+(stiffness jumps at tooth entries and exits, kinks and steep ramps of a sampled curve;
+later controller ticks and switching instants) is cut into pieces there, of at most
+``PIECE_SHARE`` of the longest substep, each one step (of the piece's length met once:
+a CF4 step, :mod:`.maps`), with these rules:
 
 1. **Every cut is cut at**, jumps and kinks alike: the tail's map is exact only to first
    order in a stiffness slope that stays one across it, and a kink inside it left an
@@ -19,15 +21,18 @@ instants) is cut into pieces there, each stepped by CF4, with these rules:
    step's lagging one, which they could not forget before the sample.
 
 The step check steps its window with the maps of the tail's kind split in two
-(``tail_split=2``): their first-order error then shows in the check as the CF4 steps'
+(``tail_split=2``): their first-order error then shows in the check as the steps'
 does.
 
-Why a tail at all: within a CF4 substep much longer than ``1 / rate`` a stiff mode (the
-coupling damping gives rates of 1e8 to 1e9 1/s) relaxes to the equilibrium of the
-step's averaged matrix, which belongs to an instant inside the step, not to its end. A
-tail of ``10 / rate`` stepped by one map exact to first order in the stiffness slope
-(:class:`~.expm.TailTable`) lets every stiff mode forget that lag and settle where the
-physics puts it, ``1 / rate`` behind its moving equilibrium.
+Why a tail at all: over a step much longer than ``1 / rate`` a stiff mode (the
+coupling damping gives rates of 1e8 to 1e9 1/s) ends on the equilibrium that the
+step's model of the stiffness gives it: for a CF4 step that of an instant inside the
+step, for the linear step that of the step's straight line, without the curvature of
+the stiffness at its end. Either way the accelerations tied to the couplings would be
+off at the sample (dropping the tail after linear steps left 1.7e-5 of their maximum at
+the rule's substeps). A tail of ``10 / rate`` stepped by one map exact to first order in
+the stiffness slope (:class:`~.expm.LinearTable`) lets every stiff mode forget that and
+settle where the physics puts it, ``1 / rate`` behind its moving equilibrium.
 
 This is the only module that cuts intervals into pieces.
 """
@@ -39,14 +44,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CF4", "TAIL", "STIFF_RATIO", "Cuts", "Pieces", "substep_count", "stiff_tail",
-           "cut_intervals", "interval_pieces", "period_pieces"]
+__all__ = ["STEP", "TAIL", "PIECE_SHARE", "STIFF_RATIO", "Cuts", "Pieces", "substep_count",
+           "stiff_tail", "cut_intervals", "interval_pieces", "period_pieces"]
 
-CF4 = 0
-"""Piece kind: one CF4 step."""
+STEP = 0
+"""Piece kind: one step (the linear step at the substep's length, else CF4)."""
 TAIL = 1
 """Piece kind: one map exact to first order in the stiffness slope (the stiff tail, or
 a short last piece after a jump)."""
+
+PIECE_SHARE = 0.5
+"""Pieces of split intervals are at most this share of the longest substep. Their
+lengths are mostly met once, so they take CF4 steps (two exponentials each, no table;
+:mod:`.maps`), whose error on the modes with ``substep * rate`` near one (the bearings'
+overdamped modes) is several times the table steps' at the same length; at half the
+length it is below theirs."""
 
 STIFF_RATIO = 5.0
 """A mode with ``rate * substep`` above this is stiff at that substep (its tail is then
@@ -78,10 +90,10 @@ class Cuts:
 class Pieces:
     """Intervals ``[starts_i, starts_i + step]`` [s] and how each is stepped.
 
-    An unsplit interval takes ``substeps`` CF4 steps of ``h`` and then the tail
+    An unsplit interval takes ``substeps`` steps of ``h`` and then the tail
     (``tail`` [s], 0 without one, as ``tail_split`` equal maps). Split intervals are cut
     into the pieces listed in time order per interval: ``piece_owner`` (interval), ``piece_start``,
-    ``piece_length`` [s], ``piece_kind`` (:data:`CF4` or :data:`TAIL`) and
+    ``piece_length`` [s], ``piece_kind`` (:data:`STEP` or :data:`TAIL`) and
     ``piece_at_cut`` (the piece ends on a cut: the state there is wanted by the pinion
     law's next pass).
     """
@@ -101,7 +113,7 @@ class Pieces:
 
 
 def substep_count(seconds: float, longest: float) -> int:
-    """The fewest equal CF4 substeps of at most ``longest`` in ``seconds`` (any one unit).
+    """The fewest equal substeps of at most ``longest`` in ``seconds`` (any one unit).
 
     The ``- 1e-9`` keeps an exact multiple of ``longest`` from gaining a substep through
     rounding.
@@ -129,10 +141,11 @@ def cut_intervals(starts: np.ndarray, step: float, cuts: Cuts, *, substeps: int,
                   tail_split: int = 1) -> Pieces:
     """The pieces of the intervals ``[starts, starts + step]`` [s] cut at ``cuts``.
 
-    ``substeps`` CF4 steps serve an unsplit interval (the rest of it after the tail);
-    pieces of split intervals are cut into equal CF4 steps of at most ``piece_step`` [s],
-    or with ``whole_steps`` into whole substeps of an unsplit interval's length and a
-    rest (the tabulated exponentials then serve all but the rest); ``tail_split``: each
+    ``substeps`` steps serve an unsplit interval (the rest of it after the tail);
+    pieces of split intervals are cut into equal steps of at most ``PIECE_SHARE *
+    piece_step`` [s], or with ``whole_steps`` into whole substeps of an unsplit
+    interval's length and a rest in parts of at most ``PIECE_SHARE`` substeps (the
+    tables then serve all but the rest); ``tail_split``: each
     map of the tail's kind stepped as that many equal ones. Cuts within 1e-9 of a step
     of an interval's end count as that end: a piece of round-off length would have an
     exponential of pure round-off.
@@ -197,23 +210,29 @@ def cut_intervals(starts: np.ndarray, step: float, cuts: Cuts, *, substeps: int,
             if whole_steps:
                 n_full = np.floor(span / h + 1e-9).astype(int)
                 rest = span - n_full * h
-                n_sub = n_full + (rest > 1e-9 * h)
+                # the rest in equal parts of at most PIECE_SHARE substeps
+                n_rest = np.where(rest > 1e-9 * h,
+                                  np.ceil(rest / (PIECE_SHARE * h) - 1e-9), 0).astype(int)
+                n_sub = n_full + n_rest
                 lone = n_sub == 0  # shorter than the round-off of one substep
                 n_sub[lone] = 1
             else:
-                n_sub = np.maximum(1, np.ceil(span / piece_step - 1e-9)).astype(int)
+                n_sub = np.maximum(1, np.ceil(span / (PIECE_SHARE * piece_step)
+                                              - 1e-9)).astype(int)
             n_sub[short] = 0
             for q in range(int(n_sub.max(initial=0))):
                 sub = n_sub > q
                 if whole_steps:
-                    length = np.where(q < n_full[sub], h, rest[sub])
+                    part = rest[sub] / np.maximum(n_rest[sub], 1)
+                    length = np.where(q < n_full[sub], h, part)
                     length = np.where(lone[sub], span[sub], length)
-                    start = a[sub] + q * h
+                    start = a[sub] + np.minimum(q, n_full[sub]) * h + np.maximum(
+                        q - n_full[sub], 0) * part
                 else:
                     length = span[sub] / n_sub[sub]
                     start = a[sub] + q * length
                 at_cut = (q == n_sub[sub] - 1) & ends_on_cut[sub] & ~with_tail[sub]
-                add(own[sub], start, length, CF4, at_cut)
+                add(own[sub], start, length, STEP, at_cut)
             add(own[with_tail], b_main[with_tail], np.full(int(with_tail.sum()), tail), TAIL,
                 ends_on_cut[with_tail])
         p_owner = np.concatenate(out["owner"])
@@ -243,6 +262,6 @@ def interval_pieces(a_ref: np.ndarray, starts: np.ndarray, step: float, cuts: Cu
 
 def period_pieces(starts: np.ndarray, step: float, cuts: Cuts, longest: float) -> Pieces:
     """Pieces of a general periodic ``A(t)`` (no stiff tail): every interval cut at its
-    cuts into equal CF4 steps of at most ``longest`` [s]."""
+    cuts into equal CF4 steps of at most ``longest`` [s] (:func:`~.cf4.step_maps`)."""
     return cut_intervals(starts, step, cuts, substeps=substep_count(step, longest),
                          tail=0.0, piece_step=longest)

@@ -32,7 +32,7 @@ _SHARP_KINK = 0.03
 """A kink of a curve stepped by moments stays a cut when its slope change over a
 sample spacing exceeds this share of the mean stiffness (``MeshStiffness.step_angles``'
 ``rtol``), the ``max_change`` of its steep ramps' parts: such a kink ends a smoothed
-jump, and a CF4 step across it, even with the curve's exact mean and trend, makes an
+jump, and a step across it, even with the curve's exact mean and trend, makes an
 error of the jump's size (the resampled baseline curve then needed 0.6 us substeps).
 Milder kinks (2e-3 for 4096 samples of five mesh harmonics) are soft cuts."""
 
@@ -69,9 +69,9 @@ class Nominal:
     ramps (``MeshStiffness.step_angles``) are cut at, for all curves of a batch at once.
 
     A curve from samples bends at every sample. Its mild kinks are soft cuts
-    (:class:`~.pieces.Cuts`), cut at only within two stiff tails of a sample: a CF4
-    step takes its two node values from the curve's exact mean and trend over the step
-    (:meth:`line_values`), which is what the scheme's fourth order rests on, so a kink
+    (:class:`~.pieces.Cuts`), cut at only within two stiff tails of a sample: a step
+    takes its node values from the curve's exact mean and trend over the step
+    (:meth:`line_values`), which is what the step's fourth order rests on, so a kink
     inside a step costs no order and the steps keep their tabulated length; only the
     tail's map before a sample, whose stiff modes follow a bend within nanoseconds,
     must not cross one. The curves of the energy method are smooth between their jumps
@@ -123,7 +123,7 @@ class Nominal:
         the steps ``[a, b]`` [s] of the cases stepped by moments: those of the straight
         line with the curve's exact mean and first Legendre moment over the step
         (``MeshStiffness.interval_moments``), ``mean + 3 first u`` at ``u = 2 share -
-        1``. A CF4 step (its Gauss nodes) and a tail's map (a quarter and three
+        1``. A step (its Gauss nodes) and a tail's map (a quarter and three
         quarters) need no more of the stiffness than that line's mean and slope; on a
         straight stretch its values are the point values (to rounding)."""
         if not self.by_moments.any():

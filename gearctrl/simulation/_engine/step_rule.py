@@ -1,4 +1,4 @@
-"""The step rule: the longest CF4 substep a simulation starts from.
+"""The step rule: the longest substep a simulation starts from.
 
 An empirical rule fitted against a stiff reference on a family of designs (the
 measurements are in ``docs/numerical_notes.md``); every record then checks it
@@ -35,18 +35,18 @@ __all__ = ["MAX_SUBSTEP", "SUBSTEP_SPEED", "SUBSTEP_MESH_MODE", "COARSE_SUBSTEPS
            "mesh_mode_frequency", "rule_substep", "coarse_intervals"]
 
 MAX_SUBSTEP = 1.0 / 200e3
-"""[s] Longest CF4 step at input speeds up to ``SUBSTEP_SPEED``."""
+"""[s] Longest step at input speeds up to ``SUBSTEP_SPEED``."""
 
 SUBSTEP_SPEED = 30.0
-"""[Hz] Above this input speed the longest CF4 step is a fixed pinion angle,
+"""[Hz] Above this input speed the longest step is a fixed pinion angle,
 ``2 pi SUBSTEP_SPEED MAX_SUBSTEP`` (0.94 mrad), shrinking as ``1 / speed``."""
 
 SUBSTEP_MESH_MODE = 6600.0
-"""[Hz] Above this frequency of the mesh mode the longest CF4 step shrinks as
+"""[Hz] Above this frequency of the mesh mode the longest step shrinks as
 ``(SUBSTEP_MESH_MODE / f)**2``."""
 
 COARSE_SUBSTEPS = 8
-"""CF4 steps per interval of a period map over several revolutions (a hunting period):
+"""Steps per interval of a period map over several revolutions (a hunting period):
 as accurate as one interval per step, with that many times fewer maps to compose."""
 
 
@@ -63,7 +63,7 @@ def mesh_mode_frequency(gearbox: Gearbox, k: float) -> float:
 
 
 def rule_substep(gearbox: Gearbox, meshes: Sequence[MeshStiffness], speed: float) -> float:
-    """[s] The rule's longest CF4 substep for ``gearbox`` with the curves ``meshes`` at
+    """[s] The rule's longest substep for ``gearbox`` with the curves ``meshes`` at
     the pinion speed ``speed`` [Hz]."""
     mode = max(mesh_mode_frequency(gearbox, m.mean) for m in meshes)
     return (MAX_SUBSTEP * min(1.0, SUBSTEP_SPEED / speed)
@@ -72,7 +72,7 @@ def rule_substep(gearbox: Gearbox, meshes: Sequence[MeshStiffness], speed: float
 
 def coarse_intervals(gearbox: Gearbox, meshes: Sequence[MeshStiffness]) -> int:
     """Intervals per revolution for the map of a period of several revolutions, each of
-    ``COARSE_SUBSTEPS`` CF4 steps of at most the rule's substep."""
+    ``COARSE_SUBSTEPS`` steps of at most the rule's substep."""
     speed = gearbox.input_speed
     substep = rule_substep(gearbox, meshes, speed)
     return max(1, math.ceil(1.0 / (speed * COARSE_SUBSTEPS * substep) - 1e-9))

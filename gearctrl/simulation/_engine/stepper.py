@@ -2,7 +2,7 @@
 
 A :class:`Stepper` is what every simulator holds while it steps: the stepped matrix
 ``A(k) = a0 + k a1`` (the reduced gearbox with its forcing column, or a loop with its
-augmented inputs), the interval length, the CF4 substeps and stiff tail that length
+augmented inputs), the interval length, the substeps and stiff tail that length
 takes, and the exponential tables, shared by every chunk, pass and rerun of one
 simulation (a stepper made from another by :meth:`with_substep` or :meth:`divided`
 keeps them: a table is keyed by its length).
@@ -29,7 +29,7 @@ CHUNK = 2**14
 the memory, not the record)."""
 
 MAX_SUBSTEPS = 20000
-"""Most CF4 substeps in one interval (0.1 s at 5 us)."""
+"""Most substeps in one interval (0.1 s at 5 us)."""
 
 
 @dataclass(frozen=True)
@@ -67,7 +67,7 @@ class Stepper:
             # the products of one interval are a Python loop over its substeps: refuse
             # before it runs for days
             raise ValueError(
-                f"intervals of {step:.6g} s in CF4 substeps of at most {longest:.6g} s need "
+                f"intervals of {step:.6g} s in substeps of at most {longest:.6g} s need "
                 f"{step / longest:.3g} substeps each, more than {MAX_SUBSTEPS}: use time "
                 f"points at most {MAX_SUBSTEPS * longest:.3g} s apart, or a longer "
                 "max_substep")
@@ -77,17 +77,18 @@ class Stepper:
 
     @property
     def substep(self) -> float:
-        """[s] The CF4 substep of an uncut interval, its tail included."""
+        """[s] The substep of an uncut interval, its tail included."""
         return self.step / self.substeps
 
     @property
     def h(self) -> float:
-        """[s] The CF4 step of an uncut interval (its tail excluded)."""
+        """[s] The step of an uncut interval (its tail excluded)."""
         return (self.step - self.tail) / self.substeps
 
     def cost(self) -> int:
-        """Exponentials of one unsplit interval (each also one product)."""
-        return 2 * self.substeps + (1 if self.tail else 0)
+        """Maps of one unsplit interval from the tables (each also one product): a
+        step per substep and the tail."""
+        return self.substeps + (1 if self.tail else 0)
 
     def resized(self, step: float, longest: float) -> Stepper:
         """The same system over intervals of ``step`` [s] in substeps of at most
