@@ -16,8 +16,9 @@ product). For the well-resolved modes both neglected terms are of fifth order in
 per step, as for a fourth-order Magnus scheme: ``r`` is orthogonal to ``1`` and ``s``,
 so its first-order term starts at ``h**5``, and the second-order term vanishes for
 commuting matrices (the deviation has zero mean), leaving a commutator that adds a
-power of ``h``; the deviation is small besides (``|a1| |k - kbar| h**2`` is about 1e-6
-over a 5 us step of a mesh curve). Unlike CF4's frozen exponentials, the first-order
+power of ``h``; that term goes with the square of ``|a1| |k - kbar| h**2`` (the mesh
+mode's squared frequency times the relative deviation times ``h**2``: 1e-5 to 1e-4 over
+a 5 us step of a mesh curve). Unlike CF4's frozen exponentials, the first-order
 term follows every mode however stiff: a stiff coupling lags its moving equilibrium by
 ``1 / rate``, as it physically does, where CF4 leaves it on the equilibrium of an
 instant inside the step. What such a mode keeps at the step's end is its response to
