@@ -339,6 +339,9 @@ class Tables:
     the matrices, every later simulation of the same system.
     """
 
+    direct = False
+    """Every length may take a table (:class:`DirectTables`: none)."""
+
     def __init__(self, a0: np.ndarray, a1: np.ndarray, k_range: tuple[float, float]):
         self.a0, self.a1 = a0, a1
         self.k_range = (float(k_range[0]), float(k_range[1]))

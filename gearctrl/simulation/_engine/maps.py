@@ -35,7 +35,7 @@ TAIL_POINTS = np.array([0.25, 0.75])
 the mean and the slope of these two values are the centre value and slope of a linear
 stiffness, which is all the first-order map needs."""
 
-_TAIL_SHARES = np.array([0.25, 0.75, 0.5])
+_TAIL_SHARES = np.r_[TAIL_POINTS, 0.5]
 """A tail piece's points in the piece grid's one array of values (the middle unused)."""
 
 _SAME_RTOL = 1e-13
@@ -288,7 +288,7 @@ def _step_maps(a0: np.ndarray, a1: np.ndarray, tables: Tables, length: np.ndarra
     """
     out = np.empty((length.size, *a0.shape))
     substep = np.abs(length - h) <= 1e-12 * h
-    if getattr(tables, "direct", False):
+    if tables.direct:
         substep[:] = False  # an interval met once: no table of its substep either
     if substep.any():
         table = tables.get(h, kbar[substep], linear=True)
