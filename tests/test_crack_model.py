@@ -28,12 +28,44 @@ def test_half_plane_stresses_match_the_closed_form_strip_load():
     cc = CrackCompliance(PAIR, Crack(1e-3))
     b = cc.half_width
     z = np.array([0.2, 1.0, 3.0]) * b
-    s = cc._stresses(np.zeros(3), z)[1]  # unit tension N: a pressure -1 / (2 b L)
+    s = cc._half_plane(np.zeros(3), z, b)[1]  # unit tension N: a pressure -1 / (2 b L)
     p = -1.0 / (2.0 * b * PAIR.face_width)
     alpha = 2.0 * np.arctan(b / z)
     np.testing.assert_allclose(s[1], -(p / math.pi) * (alpha + np.sin(alpha)), rtol=1e-6)
     np.testing.assert_allclose(s[0], -(p / math.pi) * (alpha - np.sin(alpha)), rtol=1e-6,
                                atol=1e-9 * abs(p))
+
+
+def test_the_neck_is_a_beam_and_the_body_begins_at_the_critical_section():
+    """The 19-tooth pinion's crack starts above its critical section (30 deg tangents):
+    between them every section carries the beam's tractions of its own resultants
+    (the moment grows by V times the distance below the mouth), and the body's
+    half-plane is loaded by those of the critical section. The 48-tooth gear's crack
+    starts below its critical section: no neck, the body begins at the mouth."""
+    from gearctrl.mesh.geometry import critical_section
+
+    cc = CrackCompliance(PAIR, Crack(1e-3))
+    root = critical_section(PAIR, "pinion")
+    assert cc.neck is not None and cc.body_height == root.height < cc.section_height
+    y = np.array([0.5 * (root.height + cc.section_height)])
+    b = float(np.interp(y, *cc.neck)[0])
+    x = np.array([0.5 * b])
+    s = cc._stresses(x, y)[:, :, 0]  # (loads, components)
+    L, arm = PAIR.face_width, cc.section_height - y[0]
+    np.testing.assert_allclose(s[0], [0.0, 1.5 * x[0] / (L * b**3), 0.0], rtol=1e-12)
+    np.testing.assert_allclose(s[1], [0.0, 0.5 / (b * L), 0.0], rtol=1e-12)
+    np.testing.assert_allclose(s[2], [0.0, -arm * 1.5 * x[0] / (L * b**3), 0.5 / (b * L)],
+                               rtol=1e-12)
+    # below the critical section: the half-plane of the critical section's tractions
+    below = np.array([root.height - 0.4 * root.half_thickness])
+    x = np.array([0.3 * root.half_thickness])
+    half = cc._half_plane(x, root.height - below, root.half_thickness)
+    got = cc._stresses(x, below)
+    np.testing.assert_allclose(got[:2], half[:2], rtol=1e-12)
+    np.testing.assert_allclose(got[2], half[2] - (cc.section_height - root.height) * half[0],
+                               rtol=1e-12)
+    gear = CrackCompliance(PAIR, Crack.from_fraction(PAIR, 0.5, wheel="gear"))
+    assert gear.neck is None and gear.body_height == gear.section_height
 
 
 def test_strip_factor_is_one_for_a_shallow_crack_and_grows_with_depth():
@@ -120,16 +152,17 @@ def fe_grid():
     return out
 
 
-NEAR_ROOT = [("19/48", "gear"), ("20/30", "gear"), ("40/60", "pinion"), ("40/60", "gear")]
-HIGH_ON_FILLET = [("19/48", "pinion"), ("20/30", "pinion")]
+BELOW_CRITICAL = [("19/48", "gear"), ("40/60", "pinion"), ("40/60", "gear")]
+ABOVE_CRITICAL = [("19/48", "pinion"), ("20/30", "pinion"), ("20/30", "gear")]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("name", "wheel"), NEAR_ROOT)
-def test_fracture_follows_fe_where_the_crack_starts_near_the_root(fe_grid, name, wheel):
+@pytest.mark.parametrize(("name", "wheel"), BELOW_CRITICAL)
+def test_fracture_follows_fe_where_the_crack_starts_below_the_critical_section(
+        fe_grid, name, wheel):
     """The documented accuracy (docs/mesh_stiffness.md): within 40 % of FE's drop at every
-    judged position, most cases within 20 %, for cracks starting at or near the root
-    circle; the section rule is worse in every case."""
+    judged position, most cases within 20 %, for cracks starting at the root circle,
+    below the critical section; the section rule is worse in every case."""
     cases = {k: v for k, v in fe_grid.items() if k[:2] == (name, wheel)}
     fracture = np.array([v["fracture"] for v in cases.values()])
     section = np.array([v["section"] for v in cases.values()])
@@ -139,13 +172,17 @@ def test_fracture_follows_fe_where_the_crack_starts_near_the_root(fe_grid, name,
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("name", "wheel"), HIGH_ON_FILLET)
-def test_fracture_misses_fe_on_the_small_pinions_as_documented(fe_grid, name, wheel):
-    """The documented failure: on the 19/20-tooth pinions the fracture model overshoots
-    shallow cracks (by up to about twice FE's drop) and undershoots deep ones by 20-45 %;
-    the section rule undershoots everywhere by more than 30 %."""
+@pytest.mark.parametrize(("name", "wheel"), ABOVE_CRITICAL)
+def test_fracture_with_the_neck_where_the_crack_starts_above_the_critical_section(
+        fe_grid, name, wheel):
+    """Cracks that start above the critical section (the 19/20-tooth pinions, the
+    30-tooth gear) cross the neck first: within 35 % of FE's drop for 0.5-1.0 q1, within
+    70 % for 0.25 q1 (the 19-tooth pinion's 60 deg crack at the first contacts, where the
+    contact patch lies next to the crack's mouth, the worst); the section rule
+    undershoots everywhere by more than 30 % and is worse in every case."""
     cases = {k: v for k, v in fe_grid.items() if k[:2] == (name, wheel)}
     deep = [v["fracture"] for k, v in cases.items() if k[3] >= 0.5]
-    assert max(deep) < 0.5
-    assert max(v["fracture"] for v in cases.values()) < 2.5
+    assert max(deep) < 0.35
+    assert max(v["fracture"] for v in cases.values()) < 0.7
     assert min(v["section"] for v in cases.values()) > 0.3
+    assert all(v["fracture"] < v["section"] for v in cases.values())

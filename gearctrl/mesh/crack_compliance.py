@@ -14,16 +14,23 @@ edge crack in a strip as wide as the tooth section at the crack's mouth, with th
 crack's depth across that section (Tada, Paris & Irwin 2000).
 
 The uncracked stresses are those of the tooth on its body, idealised once: the tooth
-above the section through the crack's mouth (:func:`~.geometry.crack_start`) is a beam
-whose section tractions, a normal traction linear across the section and a uniform
-shear, load the body below it, an elastic half-plane; Flamant's line-load fields summed
-over the section give the stresses on the crack's line (Johnson 1985). They are linear
-in the three resultants of the contact force at the section, the moment ``M`` about its
-centre, the force along the centre line ``N`` and across it ``V``, so
-``dc = g^T Q g`` with ``g = (M, N, V)`` per unit force and a 3 x 3 matrix ``Q`` of the
-crack alone, computed once per crack (a few milliseconds); the curve then costs a few
-operations per contact position. Nothing is fitted: the finite-element reference
-(:func:`gearctrl.validation.fe_mesh_stiffness`) checks the result
+is a beam down to its critical section (ISO 6336-3: through the points where the
+fillet's tangent makes 30 deg with the centre line,
+:func:`~.geometry.critical_section`), each section carrying the tractions of its own
+resultants, a normal traction linear across it and a uniform shear; below that section
+the body is an elastic half-plane loaded by the section's tractions, whose stresses are
+Flamant's line-load fields summed over the section (Johnson 1985). A crack that starts
+below the critical section (wheels of about 40 teeth and more, whose crack starts at the
+root circle) lies wholly in the body, whose surface is then the section through the
+crack's mouth; one that starts above it (the 19- and 20-tooth pinions, about 1.5 mm
+above it) first crosses the neck between the two sections, where the stresses are the
+beam's. The stresses are linear in the three resultants of the contact force at the
+section through the mouth, the moment ``M`` about its centre, the force along the
+centre line ``N`` and across it ``V`` (a section ``d`` lower carries the moment
+``M - d V``), so ``dc = g^T Q g`` with ``g = (M, N, V)`` per unit force and a 3 x 3
+matrix ``Q`` of the crack alone, computed once per crack (a few milliseconds); the curve
+then costs a few operations per contact position. Nothing is fitted: the finite-element
+reference (:func:`gearctrl.validation.fe_mesh_stiffness`) checks the result
 (``docs/mesh_stiffness.md``, where the model falls short of it is stated there).
 
 References
@@ -34,6 +41,9 @@ References
    solution, sections 2.2-2.6).
 .. [3] H. Tada, P. C. Paris, G. R. Irwin, The Stress Analysis of Cracks Handbook, 3rd ed.,
    ASME, 2000 (the single edge-notched strip in tension).
+.. [4] ISO 6336-3:2006, Calculation of load capacity of spur and helical gears, Part 3:
+   calculation of tooth bending strength (the critical section at the 30-degree
+   tangents).
 """
 
 from __future__ import annotations
@@ -44,7 +54,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .geometry import base_half_angle, crack_start, involute_half_thickness, involute_height
+from .geometry import (
+    base_half_angle,
+    crack_start,
+    critical_section,
+    involute_half_thickness,
+    involute_height,
+    neck_profile,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..gear import GearPair
@@ -126,18 +143,29 @@ class CrackCompliance:
         self.face_width = pair.face_width
         self.youngs_modulus = pair.youngs_modulus
         start = crack_start(pair, wheel)
-        # the section through the crack's mouth loads the body below it
+        # the resultants are taken about the section through the crack's mouth
         self.half_width, self.section_height = start.half_thickness, start.height
         self.mouth = np.array([start.half_thickness, start.height])
+        root = critical_section(pair, wheel)
+        self.neck: tuple[np.ndarray, np.ndarray] | None = None
+        if root.height < start.height:
+            # the crack starts above the critical section (small wheels: high on the
+            # fillet): the neck between them is part of the beam, the body begins at
+            # the critical section
+            self.body_height, self.body_half_width = root.height, root.half_thickness
+            self.neck = neck_profile(pair, wheel)  # (heights, half thicknesses)
+        else:
+            self.body_height, self.body_half_width = start.height, start.half_thickness
         nu = crack.angle_rad
         self.direction = np.array([-math.sin(nu), -math.cos(nu)])
         self.normal = np.array([math.cos(nu), -math.sin(nu)])
         self.q = self._flexibility(crack.depth)
 
-    def _stresses(self, x: np.ndarray, z: np.ndarray) -> np.ndarray:
-        """(sxx, syy, sxy) per unit (M, N, V) at (x, depth z below the section): the
-        Flamant fields of the section's tractions, shape (3 loads, 3, n)."""
-        b, width = self.half_width, self.face_width
+    def _half_plane(self, x: np.ndarray, z: np.ndarray, b: float) -> np.ndarray:
+        """(sxx, syy, sxy) per unit (M, N, V) of a section of half-width ``b`` at (x,
+        depth z below it) of the half-plane it loads: the Flamant fields of the
+        section's tractions, shape (3 loads, 3, n)."""
+        width = self.face_width
         t, w = _gauss(_N_CHORD)
         xi, w = b * (2.0 * t - 1.0), 2.0 * b * w
         dx = x[:, None] - xi[None, :]
@@ -160,6 +188,35 @@ class CrackCompliance:
             out[k, 0], out[k, 1], out[k, 2] = sxx, szz, -txz
         return out
 
+    def _stresses(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """(sxx, syy, sxy) per unit (M, N, V) at the mouth's section, at points (x, y)
+        of the tooth (y along the centre line), shape (3 loads, 3, n).
+
+        In the neck each section carries the beam's tractions of its own resultants
+        (the moment grows by ``V`` times the distance below the mouth); below it the
+        body is loaded by those of the section where it begins."""
+        out = np.zeros((3, 3, x.size))
+        arm = self.section_height - self.body_height
+        body = y <= self.body_height
+        if body.any():
+            s = self._half_plane(x[body], self.body_height - y[body], self.body_half_width)
+            out[:, :, body] = s
+            out[2][:, body] -= arm * s[0]  # the body's moment: M - arm V
+        if self.neck is not None and not body.all():
+            up = ~body
+            b = np.interp(y[up], *self.neck)
+            width = self.face_width
+            bending = 1.5 * x[up] / (width * b**3)  # sigma per unit moment: x / I
+            out[0, 1, up] = bending
+            out[1, 1, up] = 0.5 / (b * width)
+            out[2, 1, up] = -(self.section_height - y[up]) * bending
+            # a uniform shear, as the body's section tractions take it: the beam's
+            # parabolic one, zero at the free surface, has no share of the fillet's
+            # stress concentration and left the pinions' shallow cracks at a fraction
+            # of FE's drop (docs: numerical notes, the neck)
+            out[2, 2, up] = 0.5 / (b * width)
+        return out
+
     def _flexibility(self, depth: float) -> np.ndarray:
         """The 3 x 3 matrix Q [m/N per unit resultant^2]."""
         e, nv = self.direction, self.normal
@@ -170,8 +227,7 @@ class CrackCompliance:
         # 1 / sqrt(a - xi) at the tip
         xi = a_s[:, None] * (1.0 - tt[None, :] ** 2)  # (lengths, points)
         pts = self.mouth[None, :] + xi.reshape(-1, 1) * e[None, :]
-        s = self._stresses(pts[:, 0], self.section_height - pts[:, 1]).reshape(
-            3, 3, *xi.shape)
+        s = self._stresses(pts[:, 0], pts[:, 1]).reshape(3, 3, *xi.shape)
         s_nn = s[:, 0] * nv[0] ** 2 + s[:, 1] * nv[1] ** 2 + 2.0 * s[:, 2] * nv[0] * nv[1]
         s_nt = (s[:, 0] * e[0] * nv[0] + s[:, 1] * e[1] * nv[1]
                 + s[:, 2] * (e[0] * nv[1] + e[1] * nv[0]))

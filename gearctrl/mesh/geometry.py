@@ -27,9 +27,13 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..gear import GearPair
 
 __all__ = [
+    "CRITICAL_TANGENT",
     "CrackStart",
+    "RootSection",
     "base_half_angle",
     "crack_start",
+    "critical_section",
+    "neck_profile",
     "highest_contact_roll",
     "involute_half_thickness",
     "involute_height",
@@ -221,6 +225,95 @@ def _crack_start(n: int, module: float, pressure_angle: float, addendum: float,
     radius = max(tooth.base_radius, tooth.root_radius)
     x, y = tooth.flank_point_at_radius(radius)
     return CrackStart(radius, float(x), float(y))
+
+
+CRITICAL_TANGENT = 30.0
+"""[deg] Angle to the tooth centre line of the fillet tangents at the critical root
+section (ISO 6336-3: the section through the 30-degree tangent points)."""
+
+
+class RootSection(NamedTuple):
+    """The tooth's critical root section (:func:`critical_section`)."""
+
+    half_thickness: float
+    """[m] Half its chord: the tangent point's distance from the centre line."""
+    height: float
+    """[m] Its distance from the gear centre along the centre line."""
+
+
+def critical_section(pair: GearPair, wheel: str = "pinion") -> RootSection:
+    """The section of ``wheel``'s teeth through the points where the generated fillet's
+    tangent makes :data:`CRITICAL_TANGENT` (30 deg) with the centre line, the critical
+    section of ISO 6336-3. Above it a tooth bends like a beam; below it the fillets
+    widen into the rim.
+
+    Examples
+    --------
+    >>> import gearctrl as gc
+    >>> from gearctrl.mesh.geometry import crack_start, critical_section
+    >>> pair = gc.baseline().pair
+    >>> [round(v * 1e3, 3) for v in critical_section(pair, "pinion")]  # [mm] x, y
+    [3.058, 26.634]
+    >>> round(crack_start(pair, "pinion").height * 1e3, 3)  # the crack starts above it
+    28.209
+    """
+    check_pair(pair)
+    n = pair.n_pinion if wheel == "pinion" else pair.n_gear
+    return _critical_section(n, pair.module, pair.pressure_angle_rad,
+                             pair.addendum_coefficient, pair.dedendum_coefficient)
+
+
+@lru_cache(maxsize=64)
+def _critical_section(n: int, module: float, pressure_angle: float, addendum: float,
+                      dedendum: float) -> RootSection:
+    tooth = RackGeneratedTooth(n, module, pressure_angle, addendum, dedendum)
+    # the fillet turns from the root circle (tangent across the centre line) towards
+    # the involute (nearly along it): its tangent's angle falls through 30 deg once
+    flank = tooth.right_flank(n_fillet=4000, n_involute=20)
+    step = np.diff(flank, axis=0)
+    angle = np.degrees(np.arctan2(np.abs(step[:, 0]), step[:, 1]))
+    mid = 0.5 * (flank[1:] + flank[:-1])
+    k = int(np.flatnonzero(angle <= CRITICAL_TANGENT)[0])
+    w = (angle[k - 1] - CRITICAL_TANGENT) / (angle[k - 1] - angle[k]) if k else 0.0
+    x, y = mid[k - 1] + w * (mid[k] - mid[k - 1]) if k else mid[0]
+    return RootSection(float(x), float(y))
+
+
+def neck_profile(pair: GearPair, wheel: str = "pinion") -> tuple[np.ndarray, np.ndarray]:
+    """The tooth's neck between its critical section and its crack start: heights [m]
+    along the centre line, rising, and the half-thicknesses [m] there, on the
+    generated profile (empty if the crack starts at or below the critical section).
+
+    Examples
+    --------
+    >>> import gearctrl as gc
+    >>> from gearctrl.mesh.geometry import neck_profile
+    >>> y, x = neck_profile(gc.baseline().pair, "pinion")
+    >>> bool(y.size > 100 and (x[0] > x[-1]))  # the tooth narrows upwards
+    True
+    """
+    check_pair(pair)
+    n = pair.n_pinion if wheel == "pinion" else pair.n_gear
+    return _neck_profile(n, pair.module, pair.pressure_angle_rad, pair.addendum_coefficient,
+                         pair.dedendum_coefficient)
+
+
+@lru_cache(maxsize=64)
+def _neck_profile(n: int, module: float, pressure_angle: float, addendum: float,
+                  dedendum: float) -> tuple[np.ndarray, np.ndarray]:
+    geometry = (n, module, pressure_angle, addendum, dedendum)
+    root, start = _critical_section(*geometry), _crack_start(*geometry)
+    if root.height >= start.height:
+        return np.empty(0), np.empty(0)
+    flank = RackGeneratedTooth(*geometry).right_flank(n_fillet=800, n_involute=50)
+    # a margin of a hundredth of the start's half-thickness either side: the
+    # interpolation's end points lie outside the range it serves
+    margin = 0.01 * start.half_thickness
+    on = (flank[:, 1] >= root.height - margin) & (flank[:, 1] <= start.height + margin)
+    y, x = flank[on, 1].copy(), flank[on, 0].copy()
+    y.setflags(write=False)
+    x.setflags(write=False)
+    return y, x
 
 
 def __dir__() -> list[str]:

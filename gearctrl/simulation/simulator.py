@@ -623,7 +623,7 @@ def simulate(
 
     >>> res = simulate(box, mesh, duration=0.004, outputs="y1_ddot", steady_state=False)
     >>> print(res.message)  # doctest: +NORMALIZE_WHITESPACE
-    step check: half the substeps change the accelerations by 9.4e-07 of their maximum
+    step check: half the substeps change the accelerations by 9.5e-07 of their maximum
     (target 1e-06)
     """
     _, y, x, names, check = _refined(
