@@ -197,6 +197,8 @@ class LinearTable(ExpTable):
         kbar, kdot = np.asarray(kbar, dtype=float), np.asarray(kdot, dtype=float)
         length = np.broadcast_to(np.asarray(length, dtype=float), kbar.shape)
         whole = np.abs(length - self.tau) <= 1e-9 * self.tau
+        if whole.size and whole.all():  # the usual case: no copy through a mask
+            return self.linear(kbar, kdot)
         out = np.empty((kbar.size, *self.a0.shape))
         if whole.any():
             out[whole] = self.linear(kbar[whole], kdot[whole])

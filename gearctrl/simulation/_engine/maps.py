@@ -290,6 +290,8 @@ def _step_maps(a0: np.ndarray, a1: np.ndarray, tables: Tables, length: np.ndarra
     substep = np.abs(length - h) <= 1e-12 * h
     if tables.direct:
         substep[:] = False  # an interval met once: no table of its substep either
+    if substep.size and substep.all():  # the usual case: no copy through a mask
+        return tables.get(h, kbar, linear=True).linear(kbar, kdot)
     if substep.any():
         table = tables.get(h, kbar[substep], linear=True)
         out[substep] = table.linear(kbar[substep], kdot[substep])
