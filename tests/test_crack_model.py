@@ -68,6 +68,24 @@ def test_the_neck_is_a_beam_and_the_body_begins_at_the_critical_section():
     assert gear.neck is None and gear.body_height == gear.section_height
 
 
+def test_the_crack_compliance_is_continuous_where_the_neck_vanishes():
+    """Pinions of 30 to 39 teeth: the crack start passes the critical section between
+    34 and 35 teeth, where the neck vanishes and the body's surface moves to the mouth;
+    the compliance changes there by no more than between any other neighbours (at most
+    8 % per tooth; measured: 5.1 % at the switch, 6.7 % at most, from 32 to 33 teeth)."""
+    values, necks = [], []
+    for n in range(30, 40):
+        pair = gc.configuration(n, 60).pair
+        cc = CrackCompliance(pair, Crack.from_fraction(pair, 0.5))
+        phi = np.array([0.5 * (pair.contact_start + pair.contact_end),
+                        pair.contact_end]) / pair.base_radius_pinion
+        values.append(cc(phi))
+        necks.append(cc.neck is not None)
+    assert necks[0] and not necks[-1]  # the switch lies inside the range
+    step = np.abs(np.diff(np.log(values), axis=0))
+    assert np.all(step < np.log(1.08))
+
+
 def test_strip_factor_is_one_for_a_shallow_crack_and_grows_with_depth():
     f = strip_width_factor(np.array([0.0, 0.1, 0.3, 0.6]))
     assert f[0] == pytest.approx(1.0, abs=1e-3)
