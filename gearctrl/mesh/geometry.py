@@ -176,6 +176,15 @@ def tooth_half_thicknesses(pair: GearPair, wheel: str = "pinion") -> tuple[float
     return base_radius * math.sin(alpha2), h_top
 
 
+def _tooth_geometry(pair: GearPair, wheel: str) -> tuple[int, float, float, float, float]:
+    """What a wheel's generated tooth depends on, hashable (the caches' key): teeth,
+    module, pressure angle [rad], addendum and dedendum coefficients."""
+    check_pair(pair)
+    n = pair.n_pinion if wheel == "pinion" else pair.n_gear
+    return (n, pair.module, pair.pressure_angle_rad, pair.addendum_coefficient,
+            pair.dedendum_coefficient)
+
+
 class CrackStart(NamedTuple):
     """Where a root crack starts on a wheel's tooth (:func:`crack_start`)."""
 
@@ -211,10 +220,7 @@ def crack_start(pair: GearPair, wheel: str = "pinion") -> CrackStart:
     >>> round(crack_start(pair, "gear").radius * 1e3, 3), round(pair.base_radius_gear * 1e3, 3)
     (72.231, 71.605)
     """
-    check_pair(pair)
-    n = pair.n_pinion if wheel == "pinion" else pair.n_gear
-    return _crack_start(n, pair.module, pair.pressure_angle_rad, pair.addendum_coefficient,
-                        pair.dedendum_coefficient)
+    return _crack_start(*_tooth_geometry(pair, wheel))
 
 
 @lru_cache(maxsize=64)
@@ -257,10 +263,7 @@ def critical_section(pair: GearPair, wheel: str = "pinion") -> RootSection:
     >>> round(crack_start(pair, "pinion").height * 1e3, 3)  # the crack starts above it
     28.209
     """
-    check_pair(pair)
-    n = pair.n_pinion if wheel == "pinion" else pair.n_gear
-    return _critical_section(n, pair.module, pair.pressure_angle_rad,
-                             pair.addendum_coefficient, pair.dedendum_coefficient)
+    return _critical_section(*_tooth_geometry(pair, wheel))
 
 
 @lru_cache(maxsize=64)
@@ -292,10 +295,7 @@ def neck_profile(pair: GearPair, wheel: str = "pinion") -> tuple[np.ndarray, np.
     >>> bool(y.size > 100 and (x[0] > x[-1]))  # the tooth narrows upwards
     True
     """
-    check_pair(pair)
-    n = pair.n_pinion if wheel == "pinion" else pair.n_gear
-    return _neck_profile(n, pair.module, pair.pressure_angle_rad, pair.addendum_coefficient,
-                         pair.dedendum_coefficient)
+    return _neck_profile(*_tooth_geometry(pair, wheel))
 
 
 @lru_cache(maxsize=64)
