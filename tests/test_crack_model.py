@@ -86,6 +86,24 @@ def test_the_crack_compliance_is_continuous_where_the_neck_vanishes():
     assert np.all(step < np.log(1.08))
 
 
+@pytest.mark.parametrize("n", [90, 100, 150])
+def test_the_crack_start_of_a_large_wheel_is_its_fillet_foot(n):
+    """A wheel of 42 teeth and more starts its crack at the fillet's foot on the root
+    circle; on a 100-tooth wheel the fillet's first generated points share the root
+    radius to the last digit (a segment of zero rise), which made the start NaN and
+    refused every crack of that wheel before 0.6.0."""
+    from gearctrl.mesh.geometry import crack_start
+
+    pair = gc.configuration(n, 60).pair
+    start = crack_start(pair, "pinion")
+    assert start.radius == pytest.approx(pair.root_radius_pinion, rel=1e-12)
+    assert 0.0 < start.half_thickness < pair.module * math.pi / 2
+    crack = Crack.from_fraction(pair, 0.5)
+    assert np.isfinite(crack.depth) and crack.depth > 0
+    dc = CrackCompliance(pair, crack)(np.array([pair.contact_start]) / pair.base_radius_pinion)
+    assert np.all(np.isfinite(dc) & (dc > 0))
+
+
 def test_strip_factor_is_one_for_a_shallow_crack_and_grows_with_depth():
     f = strip_width_factor(np.array([0.0, 0.1, 0.3, 0.6]))
     assert f[0] == pytest.approx(1.0, abs=1e-3)

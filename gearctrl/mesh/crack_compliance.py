@@ -20,8 +20,8 @@ fillet's tangent makes 30 deg with the centre line,
 resultants, a normal traction linear across it and a uniform shear; below that section
 the body is an elastic half-plane loaded by the section's tractions, whose stresses are
 Flamant's line-load fields summed over the section (Johnson 1985). A crack that starts
-below the critical section (wheels of about 40 teeth and more, whose crack starts at the
-root circle) lies wholly in the body, whose surface is then the section through the
+below the critical section (35 teeth and more at 20 deg, whose crack starts near or on
+the root circle) lies wholly in the body, whose surface is then the section through the
 crack's mouth; one that starts above it (the 19- and 20-tooth pinions, about 1.5 mm
 above it) first crosses the neck between the two sections, where the stresses are the
 beam's. The stresses are linear in the three resultants of the contact force at the

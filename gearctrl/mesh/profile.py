@@ -212,7 +212,10 @@ class RackGeneratedTooth:
         fillet = self.fillet(n + 1)
         r = np.hypot(fillet[:, 0], fillet[:, 1])
         k = int(np.clip(np.searchsorted(r, radius), 1, n))
-        w = (radius - r[k - 1]) / (r[k] - r[k - 1])
+        # at the foot the fillet touches the root circle: on large wheels its first
+        # points share the root radius to the last digit, a segment of zero rise
+        rise = r[k] - r[k - 1]
+        w = (radius - r[k - 1]) / rise if rise > 0.0 else 0.0
         return fillet[k - 1] + w * (fillet[k] - fillet[k - 1])
 
     def right_flank(self, n_fillet: int = 200, n_involute: int = 200) -> np.ndarray:
