@@ -286,12 +286,12 @@ def _step_maps(a0: np.ndarray, a1: np.ndarray, tables: Tables, length: np.ndarra
     way the same CF4 step, to the tables' 1e-10, so a piece's map does not depend on
     how many others share its length.
     """
-    out = np.empty((length.size, *a0.shape))
     substep = np.abs(length - h) <= 1e-12 * h
     if tables.direct:
         substep[:] = False  # an interval met once: no table of its substep either
     if substep.size and substep.all():  # the usual case: no copy through a mask
         return tables.get(h, kbar, linear=True).linear(kbar, kdot)
+    out = np.empty((length.size, *a0.shape))
     if substep.any():
         table = tables.get(h, kbar[substep], linear=True)
         out[substep] = table.linear(kbar[substep], kdot[substep])
