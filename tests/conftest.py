@@ -26,6 +26,22 @@ def cracked(box):
     return gc.mesh_stiffness(box.pair, crack=gc.Crack.from_fraction(box.pair, 1.0))
 
 
+@pytest.fixture(scope="module")
+def fine_smooth_curve(box):
+    """The baseline's mean and first five mesh harmonics in 16384 samples: a smooth
+    curve that bends a little at every sample, every 2 us at 30 Hz (a finely sampled FE
+    or measured curve)."""
+    import numpy as np
+
+    n, n1 = 16384, box.pair.n_pinion
+    coarse = np.linspace(0, 2 * np.pi, 4096, endpoint=False)
+    spectrum = np.fft.rfft(gc.mesh_stiffness(box.pair)(coarse))
+    kept = np.zeros(n // 2 + 1, complex)
+    kept[: 5 * n1 + 1 : n1] = spectrum[: 5 * n1 + 1 : n1] * (n / coarse.size)
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    return gc.MeshStiffness.from_samples(a, np.fft.irfft(kept, n), n_pinion=n1)
+
+
 @pytest.fixture(scope="session")
 def quick_reproduction(tmp_path_factory):
     """One ``reproduce(quick=True)`` run, shared by every report test: its folder and

@@ -88,6 +88,25 @@ def test_transient_from_rest_is_rerun_within_target(box, cracked, monkeypatch):
     assert np.array_equal(again.outputs, res.outputs)
 
 
+def test_estimate_falls_with_the_substep_on_a_finely_sampled_curve(box, fine_smooth_curve,
+                                                                  monkeypatch):
+    """A curve that bends at every sample, one bend inside a stiff tail every few
+    intervals: the tail's map ends on the stiffness at the sample, so what is left is
+    the steps' error, which the check sees fall with the substep (and meets by a rerun:
+    test_stiff_accuracy checks that record against a stiff reference). When the tail's
+    line ran through its quarter and three-quarter values, a bend inside it left the
+    same estimate at every substep (the error it measured was real: 5.9e-6 of
+    theta1_ddot against the stiff reference), and the record warned whatever its
+    max_substep."""
+    monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)  # the estimate alone
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StepAccuracyWarning)  # 2.5 us misses the target
+        coarse, fine = (gc.simulate(box, fine_smooth_curve, revolutions=1, fs=FS,
+                                    max_substep=longest) for longest in (2.5e-6, 0.625e-6))
+    # measured 2.6e-6 and 3.4e-7 (before: 3.26e-6 at both)
+    assert fine.step_error <= coarse.step_error / 4, (coarse.step_error, fine.step_error)
+
+
 def test_rule_that_stays_too_coarse_warns(box, cracked, monkeypatch):
     monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 40e-6)
     monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)

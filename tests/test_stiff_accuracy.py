@@ -210,6 +210,18 @@ def test_every_acceleration_on_a_coarse_curve(box):
     _assert_within(res, ref, 100)
 
 
+def test_every_acceleration_on_a_finely_sampled_smooth_curve(box, fine_smooth_curve):
+    """16384 samples of a smooth curve: a bend at every 2 us, one inside a stiff tail
+    every few intervals. The tail's line keeps the tail's mean and ends on the
+    stiffness at the sample; with the line through its quarter and three-quarter values
+    a bend inside it moved the end by a share of the bend, which left 5.9e-6 of
+    theta1_ddot's maximum at any substep (the step check warned at 0.74 us). Measured
+    after the check's rerun at 1.33 us: at most 6e-7 (theta2_ddot)."""
+    steady = gc.simulate(box, fine_smooth_curve, revolutions=1, fs=FS)
+    ref = _reference(box, fine_smooth_curve, steady.states[:, 0], steady.time[:N])
+    _assert_within(steady, ref, N)
+
+
 def test_every_acceleration_of_the_loop(box, cracked, window):
     """gc.input_output_response steps its own grid (the loop's stepper and tail):
     measured 5.6e-9 to 2.5e-7 (CF4 in 0.4.2: 2.7e-9 to 7.3e-7), against 2.0e-6 to

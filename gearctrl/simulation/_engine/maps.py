@@ -35,8 +35,14 @@ TAIL_POINTS = np.array([0.25, 0.75])
 the mean and the slope of these two values are the centre value and slope of a linear
 stiffness, which is all the first-order map needs."""
 
-_TAIL_SHARES = np.r_[TAIL_POINTS, 0.5]
-"""A tail piece's points in the piece grid's one array of values (the middle unused)."""
+_END_SHARE = 1.0 - 1e-6
+"""Where a tail piece's end value is read (a share of its length): just inside it, on
+the piece's side of a jump at the sample instant (cuts within 1e-9 of a step of the
+end count as the end)."""
+
+_TAIL_SHARES = np.r_[TAIL_POINTS, _END_SHARE]
+"""A tail piece's points in the piece grid's one array of values: its quarter, three
+quarters and end."""
 
 _SAME_RTOL = 1e-13
 """Stiffness values this close (relative) to the first case's reuse its maps: the maps
@@ -128,7 +134,10 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
     n_nodes = NODES.size
     tail_mid = (pieces.step - tail + tail * ((np.arange(parts)[:, None] + TAIL_POINTS[None, :])
                                              / parts).ravel()) if tail else np.empty(0)
-    offsets = np.concatenate([(np.arange(m)[:, None] + NODES[None, :]).ravel() * h, tail_mid])
+    tail_end = (pieces.step - tail + tail * (np.arange(parts) + _END_SHARE) / parts
+                if tail else np.empty(0))
+    offsets = np.concatenate([(np.arange(m)[:, None] + NODES[None, :]).ravel() * h, tail_mid,
+                              tail_end])
     k_reg = schedule.stiffness(pieces.starts[regular][:, None] + offsets[None, :],
                                intervals[regular][:, None])
     # a curve from samples: its exact mean and trend over each step and tail part
@@ -143,12 +152,12 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
         if tail:
             lo = (pieces.starts[regular][:, None] + (pieces.step - tail)
                   + np.arange(parts)[None, :] * (tail / parts))  # (n_reg, parts)
-            ends = k_reg[:, :, n_nodes * m:].reshape(n_c, n_r, parts, 2)
+            ends = k_reg[:, :, n_nodes * m:n_nodes * m + 2 * parts].reshape(n_c, n_r, parts, 2)
             line(ends, lo, lo + tail / parts, TAIL_POINTS)
-            k_reg[:, :, n_nodes * m:] = ends.reshape(n_c, n_r, 2 * parts)
+            k_reg[:, :, n_nodes * m:n_nodes * m + 2 * parts] = ends.reshape(n_c, n_r, 2 * parts)
     work_reg = _work_list(k_reg)
     rc, ri = np.nonzero(work_reg)
-    kr = k_reg[rc, ri]  # (n_work, 3 m (+ 2 per tail part))
+    kr = k_reg[rc, ri]  # (n_work, 3 m (+ 3 per tail part: two inside, its end))
     del k_reg
     repeat = None
     if repeats and kr.shape[0] > 1:
@@ -163,7 +172,8 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
             prod = step_map if prod is None else step_map @ prod
         for q in range(parts if tail else 0):  # the tail, as `parts` equal maps
             k_in = kr[:, n_nodes * m + 2 * q:n_nodes * m + 2 * q + 2]
-            tail_map = _tail_maps(tables, tail / parts, tail / parts, k_in)
+            k_end = kr[:, n_nodes * m + 2 * parts + q]
+            tail_map = _tail_maps(tables, tail / parts, tail / parts, k_in, k_end)
             prod = tail_map if prod is None else tail_map @ prod
         if repeat is not None:
             prod = prod[repeat]
@@ -185,11 +195,11 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
         k_pc = schedule.stiffness(ps[:, None] + shares * pl[:, None],
                                   intervals[owner][:, None])  # (C, n_pieces, 3)
         if line is not None:
-            for sel, at in ((steps, NODES), (~steps, _TAIL_SHARES)):
+            for sel, at in ((steps, NODES), (~steps, TAIL_POINTS)):
                 if sel.any():
-                    values = k_pc[:, sel]
+                    values = k_pc[:, sel, :at.size]
                     line(values, ps[sel], ps[sel] + pl[sel], at)
-                    k_pc[:, sel] = values
+                    k_pc[:, sel, :at.size] = values
         # pieces are sorted by interval: `first` marks where each interval's run
         # begins, `group` numbers the intervals, `rank` is a piece's place in its run
         first = np.r_[True, owner[1:] != owner[:-1]]
@@ -222,7 +232,7 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
         sel = ~steps[pi]
         if sel.any():
             e_pc[sel] = _tail_maps(tables, tail / parts, pl[pi[sel]],
-                                   k_pc[pc[sel], pi[sel], :2])
+                                   k_pc[pc[sel], pi[sel], :2], k_pc[pc[sel], pi[sel], 2])
         # one product per (case, interval) pair of the work list
         pair_c, pair_g = np.nonzero(work_grp)
         pair_id = np.full((n_case, n_group), -1)
@@ -259,13 +269,21 @@ def _compose_keeping_cuts(e: np.ndarray, group: np.ndarray, rank: np.ndarray,
 
 
 def _tail_maps(tables: Tables, tail: float, length: np.ndarray | float,
-               k_in: np.ndarray) -> np.ndarray:
+               k_in: np.ndarray, k_end: np.ndarray) -> np.ndarray:
     """Maps (n, N, N) of pieces of the tail's kind, ``length`` [s] long, from the
-    stiffness ``k_in`` (n, 2) at a quarter and three quarters of each (their mean and
-    slope are those of a linear stiffness); ``tail`` [s]: the tabulated length."""
+    stiffness ``k_in`` (n, 2) at a quarter and three quarters of each (their mean is
+    the piece's mean stiffness) and ``k_end`` (n,) at its end; ``tail`` [s]: the
+    tabulated length.
+
+    The map's straight line keeps the piece's mean and passes through its end value:
+    the slow modes take the mean over the piece, the stiff ones settle on the
+    equilibrium of the stiffness at the sample. On a straight stretch that is the
+    stiffness itself. A sampled curve bends at its samples; a bend inside the tail
+    would otherwise move the line's end by a share of the bend (a finely sampled smooth
+    curve kept 6e-6 of the pinion's acceleration maximum whatever the substep)."""
     length = np.broadcast_to(np.asarray(length, dtype=float), k_in.shape[:1])
     kbar = 0.5 * (k_in[:, 0] + k_in[:, 1])
-    kdot = (k_in[:, 1] - k_in[:, 0]) / (0.5 * length)  # [N/m per s]
+    kdot = 2.0 * (k_end - kbar) / length  # [N/m per s]: the line's end is k_end
     return tables.get(tail, kbar, linear=True).maps(length, kbar, kdot)
 
 
