@@ -326,6 +326,30 @@ def _smooth_sampled_curve(box: gc.Gearbox) -> gc.MeshStiffness:
                                          n_pinion=19)
 
 
+def test_a_curve_of_the_energy_method_is_stepped_by_its_moments(monkeypatch):
+    """An energy-method curve bends a little at each of its 4096 samples (2e-5 of its
+    mean per sample spacing): its steps take its exact mean and trend too, and their
+    error against substeps 16 times shorter is measured 5.8e-8 at 5 us on a steady
+    revolution of the through-depth crack (4.7e-7 with the point values of 0.6.0). A
+    curve that never bends keeps point values, which are exact for it."""
+    from gearctrl.simulation._engine import step_rule
+
+    box = gc.baseline()
+    cracked = gc.mesh_stiffness(box.pair, crack=gc.Crack.from_fraction(box.pair, 1.0))
+    a = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+    flat = gc.MeshStiffness.from_samples(a, np.full(a.size, 3e8), n_pinion=19)
+    assert schedule.Nominal([cracked, flat], box.input_speed).by_moments.tolist() == [
+        True, False]
+    monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 5e-6)
+    kwargs = dict(revolutions=1, fs=50e3, step_check=False)
+    res = gc.simulate(box, cracked, **kwargs)
+    ref = gc.simulate(box, cracked, max_substep=5e-6 / 16, **kwargs)
+    rows = [i for i, name in enumerate(res.output_labels) if name.endswith("_ddot")]
+    error = (np.abs(res.outputs[rows] - ref.outputs[rows]).max(axis=1)
+             / np.abs(ref.outputs[rows]).max(axis=1)).max()
+    assert float(error) <= 1.5e-7, float(error)
+
+
 def test_a_curve_from_samples_is_stepped_across_its_kinks_at_fourth_order():
     """At constant speed a CF4 step takes its node values from the curve's exact mean
     and trend over the step (MeshStiffness.interval_moments), so the kinks of a curve

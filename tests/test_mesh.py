@@ -266,6 +266,28 @@ def test_interval_moments_match_adaptive_quadrature(healthy):
         assert m1 == pytest.approx(ref1, rel=1e-8, abs=1e-10 * curve.mean)
 
 
+def test_moments_of_many_equal_each_curves_own(pair, healthy):
+    """A crack sweep on one grid shares one pass over the stretches; a curve on another
+    grid takes its own: every row equals that curve's interval_moments."""
+    from gearctrl.mesh.curve import moments_of_many
+
+    sweep = [healthy] + [mesh_stiffness(pair, crack=Crack.from_fraction(pair, f))
+                         for f in (0.3, 1.0)]
+    a = np.linspace(0.0, 2 * np.pi, 300, endpoint=False)
+    other = MeshStiffness.from_samples(a, healthy(a), n_pinion=19)
+    curves = [*sweep, other]
+    lo = np.random.default_rng(4).uniform(0.0, 6 * np.pi, (5, 7))
+    hi = lo + 1e-4
+    mean, first = moments_of_many(curves, lo, hi)
+    assert mean.shape == first.shape == (4, 5, 7)
+    for i, curve in enumerate(curves):
+        m, f = curve.interval_moments(lo, hi)
+        np.testing.assert_allclose(mean[i], m, rtol=1e-14)
+        np.testing.assert_allclose(first[i], f, rtol=1e-12, atol=1e-12 * curve.mean)
+    with pytest.raises(TypeError, match="meshes\\[1\\] must be a MeshStiffness"):
+        moments_of_many([healthy, 3.0], lo, hi)
+
+
 def test_from_samples_round_trip_and_validation(healthy):
     k = MeshStiffness.from_samples(
         healthy.angle, healthy.stiffness, n_pinion=19, breakpoints=healthy.breakpoints

@@ -30,10 +30,10 @@ def _error(res, ref):
     dict(duration=0.1),  # a steady state on its phase grid (a third of a sample)
     dict(duration=0.004, steady_state=False),  # a transient from rest
 ])
-@pytest.mark.parametrize("longest", [5e-6, 10e-6, 20e-6])
+@pytest.mark.parametrize("longest", [7.5e-6, 10e-6, 20e-6])
 def test_estimate_tracks_the_records_step_error(box, cracked, monkeypatch, kwargs, longest):
-    """Measured: 0.85 to 1.04 times the record's error at 5 to 20 us (2.0e-7 to
-    1.9e-5 of the acceleration maximum). 5 us is the rule; 20 us is one substep per
+    """Measured: 0.63 to 1.11 times the record's error at 7.5 to 20 us (1.6e-7 to
+    1.1e-5 of the acceleration maximum). 7.5 us is the rule; 20 us is one substep per
     sample interval."""
     monkeypatch.setattr(step_rule, "MAX_SUBSTEP", longest)
     monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)  # the estimate alone
@@ -49,13 +49,12 @@ def test_estimate_tracks_the_records_step_error(box, cracked, monkeypatch, kwarg
 @pytest.mark.parametrize("harmonic", [2, 4])
 def test_estimate_at_a_mesh_harmonic_resonance(box, cracked, monkeypatch, harmonic):
     """The mesh's harmonic on the mesh mode (5.86 kHz; 154 and 77 Hz here): what the
-    window sees is not an error that builds up elsewhere. The substeps are twice the
-    rule's (10 us at most): at the rule's own, the record's error (about 1e-7 of the
-    maximum) no longer falls with the substep (rounding, not stepping), and an estimate
-    of it measures nothing. Measured 1.16 and 0.91 of the error (0.82 at the third
-    harmonic)."""
-    monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 10e-6)
-    monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)  # the estimate alone
+    window sees is not an error that builds up elsewhere. The substeps are about three
+    times the rule's (20 us at most): at the rule's own and at twice it, the record's
+    error (1e-8 to 2e-8 of the maximum) no longer falls with the substep (rounding, not
+    stepping), and an estimate of it measures nothing. Measured 0.91 and 0.97 of the
+    error (0.81 at the third harmonic)."""
+    monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 20e-6)
     speed = step_rule.mesh_mode_frequency(box, cracked.mean) / (harmonic * box.pair.n_pinion)
     at = box.replace(input_speed=speed)
     fs = round(50e3 / (box.pair.n_pinion * speed)) * box.pair.n_pinion * speed
@@ -68,12 +67,12 @@ def test_estimate_at_a_mesh_harmonic_resonance(box, cracked, monkeypatch, harmon
 
 def test_transient_from_rest_is_rerun_within_target(box, cracked, monkeypatch):
     """A transient from rest is the hardest record for the steps (every mode starts at
-    once): at the rule's 5 us it meets the target only just (9.7e-7 of the
-    accelerations' maximum over 4 ms), at twice that it misses it (2.7e-6). The check
-    finds it and reruns."""
+    once): at the rule's 7.5 us it meets the target (3.3e-7 of the accelerations'
+    maximum over 4 ms), at 20 us it misses it (1.1e-5). The check finds it and
+    reruns."""
     kwargs = dict(duration=0.004, fs=FS, steady_state=False)
     ref = gc.simulate(box, cracked, max_substep=0.3125e-6, step_check=False, **kwargs)
-    monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 10e-6)
+    monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 20e-6)
     unchecked = gc.simulate(box, cracked, step_check=False, **kwargs)
     assert unchecked.message == "step check off" and unchecked.step_error is None
     assert _error(unchecked, ref) > 1.5e-6
@@ -107,6 +106,19 @@ def test_estimate_falls_with_the_substep_on_a_finely_sampled_curve(box, fine_smo
     assert fine.step_error <= coarse.step_error / 4, (coarse.step_error, fine.step_error)
 
 
+def test_the_pinion_law_takes_the_shorter_share_of_the_rule(box, cracked):
+    """The pinion-angle law reads the stiffness at points along its angle trajectory
+    and keeps the rule of point values (5 us on the baseline); at constant speed the
+    steps take the curve's exact mean and trend and the full 7.5 us."""
+    from gearctrl.simulation._engine.laws import MESH_ANGLE_LAWS
+
+    full = step_rule.rule_substep(box, [cracked], box.input_speed)
+    assert full == pytest.approx(7.5e-6)
+    assert step_rule.rule_substep(box, [cracked], box.input_speed,
+                                  point_values=True) == pytest.approx(5e-6)
+    assert [law.point_values for law in MESH_ANGLE_LAWS.values()] == [False, True]
+
+
 def test_rule_that_stays_too_coarse_warns(box, cracked, monkeypatch):
     monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 40e-6)
     monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)
@@ -117,8 +129,8 @@ def test_rule_that_stays_too_coarse_warns(box, cracked, monkeypatch):
 
 def test_batch_checks_its_deepest_crack(box, cracked, monkeypatch):
     """The batch reruns for its deepest crack as simulate of that curve alone does, so
-    that trace equals it to round-off (substeps twice the rule's, which a transient from
-    rest misses the target with)."""
+    that trace equals it to round-off (substeps of 10 us, with which a transient from
+    rest misses the target)."""
     monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 10e-6)
     healthy = gc.mesh_stiffness(box.pair)
     kwargs = dict(duration=0.004, fs=FS, steady_state=False, outputs="y1_ddot")

@@ -401,8 +401,8 @@ class MeshStiffness:
         For each interval ``[lo, hi]`` [rad] (``0 < hi - lo`` below one period, no
         breakpoint strictly inside), with ``u = 2 (theta - lo) / (hi - lo) - 1`` running
         from -1 to 1: ``mean = (1/2) integral k du`` and ``first = (1/2) integral k u du``,
-        exact for the piecewise-linear curve (two Gauss points on every stretch between
-        its samples, where it is linear). A straight stretch ``k = c + d u`` gives
+        exact for the piecewise-linear curve (every stretch between its samples, where
+        it is linear, adds its exact share). A straight stretch ``k = c + d u`` gives
         ``(c, d / 3)``. A time stepper that needs the stiffness's average and trend over
         a step reads them here instead of from point values, which a kink inside the
         step would bias.
@@ -423,40 +423,7 @@ class MeshStiffness:
         >>> round(float(mean[0]) / 1e8, 6), round(float(first[0]) / 1e8, 6)
         (1.5, 0.0)
         """
-        lo = np.asarray(lo, dtype=float)
-        hi = np.asarray(hi, dtype=float)
-        shape = np.broadcast_shapes(lo.shape, hi.shape)
-        a = np.broadcast_to(lo, shape).ravel()
-        b = np.broadcast_to(hi, shape).ravel()
-        period = self.period
-        knots = self._segments[0]  # where the linear rule changes: samples, breakpoints
-        # each interval from its start's period on: the knots of two periods hold it
-        # (a third is a margin for the rounding of the shift)
-        shift = np.floor(a / period) * period
-        a0, b0 = a - shift, b - shift
-        all_knots = np.concatenate([knots, knots + period, knots + 2.0 * period])
-        first = np.searchsorted(all_knots, a0, side="right")
-        count = np.maximum(np.searchsorted(all_knots, b0, side="left") - first, 0)
-        # the stretches of each interval: its ends and the knots strictly inside
-        parts = count + 1
-        owner = np.repeat(np.arange(a.size), parts)
-        pos = np.arange(owner.size) - np.repeat(np.cumsum(parts) - parts, parts)
-        top = all_knots.size - 1
-        left = np.where(pos == 0, a0[owner],
-                        all_knots[np.minimum(first[owner] + pos - 1, top)])
-        right = np.where(pos == count[owner], b0[owner],
-                         all_knots[np.minimum(first[owner] + pos, top)])
-        # two-point Gauss on each stretch (rows: its two points), exact for k u, a
-        # quadratic where k is linear
-        mid, half = 0.5 * (left + right), 0.5 * (right - left)
-        x = mid + np.array([[-1.0], [1.0]]) * (half / math.sqrt(3.0))
-        k = _evaluate(self, self.stiffness, (x + shift[owner]).ravel()).reshape(x.shape)
-        centre, radius = 0.5 * (a0 + b0), 0.5 * (b0 - a0)
-        u = (x - centre[owner]) / radius[owner]
-        w = 0.5 * half / radius[owner]  # du / 2 per Gauss point
-        mean = np.bincount(owner, w * (k[0] + k[1]), minlength=a.size)
-        slope = np.bincount(owner, w * (k[0] * u[0] + k[1] * u[1]), minlength=a.size)
-        return mean.reshape(shape), slope.reshape(shape)
+        return _moments(self, self.stiffness, lo, hi)
 
     def step_angles(self, *, rtol: float = 1e-4, max_change: float = 0.03) -> np.ndarray:
         """[rad] Angles a time stepper must not step across: jumps, kinks, steep ramps.
@@ -694,25 +661,95 @@ def stiffness_of_many(meshes: Sequence[MeshStiffness], angle: Any) -> np.ndarray
     theta = check_finite_array("angle", angle)
     flat = theta.ravel()
     out = np.empty((len(meshes), flat.size))
-    groups: dict[tuple[int, int], list[int]] = {}
+    # curves on the same grid and breakpoints share the interpolation indices: one
+    # vectorised call per group
+    for members in _same_grids(meshes):
+        values = np.stack([meshes[i].stiffness for i in members])
+        out[members] = _evaluate(meshes[members[0]], values, flat)
+    return out.reshape(len(meshes), *theta.shape)
+
+
+def _moments(grid: MeshStiffness, values: np.ndarray, lo: Any,
+             hi: Any) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`MeshStiffness.interval_moments` of the curves ``values`` (..., n) on the
+    samples and breakpoints of ``grid``: shapes ``values.shape[:-1] + broadcast(lo, hi)``.
+
+    The curve is linear on every stretch between its knots (samples and breakpoints),
+    so each stretch adds its exact share: with ``k = k_mid + s (theta - mid)`` on a
+    stretch of length ``d`` around ``mid``, ``integral k = k_mid d`` and ``integral k
+    (theta - c) = k_mid (mid - c) d + s d^3 / 12``. The stretches depend on the grid
+    only: curves sampled alike share them (one pass for a batch)."""
+    lo = np.asarray(lo, dtype=float)
+    hi = np.asarray(hi, dtype=float)
+    shape = np.broadcast_shapes(lo.shape, hi.shape)
+    a = np.broadcast_to(lo, shape).ravel()
+    b = np.broadcast_to(hi, shape).ravel()
+    period = grid.period
+    knots, j0, j1, x0, dx, single = grid._segments  # the linear rule per stretch
+    nk = knots.size
+    # each interval from its start's period on: the knots of two periods hold it (a
+    # third is a margin for the rounding of the shift)
+    shift = np.floor(a / period) * period
+    a0, b0 = a - shift, b - shift
+    all_knots = np.concatenate([knots, knots + period, knots + 2.0 * period])
+    first = np.searchsorted(all_knots, a0, side="right")
+    count = np.maximum(np.searchsorted(all_knots, b0, side="left") - first, 0)
+    # the stretches of each interval: its ends and the knots strictly inside
+    parts = count + 1
+    begin = np.cumsum(parts) - parts  # each interval's first stretch
+    owner = np.repeat(np.arange(a.size), parts)
+    pos = np.arange(owner.size) - begin[owner]
+    top = all_knots.size - 1
+    seg = first[owner] + pos - 1  # the knot stretch (unwrapped) each one lies in
+    left = np.where(pos == 0, a0[owner], all_knots[np.minimum(seg, top)])
+    right = np.where(pos == count[owner], b0[owner], all_knots[np.minimum(seg + 1, top)])
+    mid, length = 0.5 * (left + right), right - left
+    wrap, s = np.divmod(seg, nk)
+    one = single[s]
+    step = np.where(one, 1.0, dx[s])
+    weight = np.where(one, 0.0, (mid - period * wrap - x0[s]) / step)
+    y0 = values[..., j0[s]]
+    rise = values[..., j1[s]] - y0
+    k_mid = y0 + rise * weight
+    slope = np.where(one, 0.0, rise / step)
+    centre, width = 0.5 * (a0 + b0), b0 - a0
+    mean = np.add.reduceat(k_mid * length, begin, axis=-1) / width
+    first_moment = np.add.reduceat(k_mid * ((mid - centre[owner]) * length)
+                                   + slope * (length**3 / 12.0), begin, axis=-1)
+    first_moment /= 0.5 * width * width
+    lead = values.shape[:-1]
+    return mean.reshape(*lead, *shape), first_moment.reshape(*lead, *shape)
+
+
+def moments_of_many(meshes: Sequence[MeshStiffness], lo: Any,
+                    hi: Any) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`MeshStiffness.interval_moments` of several curves over the same angle
+    intervals: shapes ``(len(meshes), *broadcast(lo, hi))``. Curves with the same samples
+    and breakpoints share one pass over the stretches (as :func:`stiffness_of_many`)."""
+    shape = np.broadcast_shapes(np.shape(lo), np.shape(hi))
+    mean = np.empty((len(meshes), *shape))
+    first = np.empty((len(meshes), *shape))
+    for members in _same_grids(meshes):
+        values = np.stack([meshes[i].stiffness for i in members])
+        mean[members], first[members] = _moments(meshes[members[0]], values, lo, hi)
+    return mean, first
+
+
+def _same_grids(meshes: Sequence[MeshStiffness]) -> list[list[int]]:
+    """Indices of ``meshes`` grouped by their samples, breakpoints and period."""
+    groups: dict[int, list[int]] = {}
     for i, mesh in enumerate(meshes):
         if not isinstance(mesh, MeshStiffness):
             raise TypeError(f"meshes[{i}] must be a MeshStiffness, got {type(mesh).__name__}")
-        # Curves on the same grid and breakpoints share the interpolation indices: they are
-        # grouped and evaluated in one vectorised call per group.
         key = next(
-            (k for k in groups
-             if np.array_equal(meshes[groups[k][0]].angle, mesh.angle)
-             and np.array_equal(meshes[groups[k][0]].breakpoints, mesh.breakpoints)
-             and meshes[groups[k][0]].revolutions == mesh.revolutions),
-            (i, i),
+            (k for k, members in groups.items()
+             if np.array_equal(meshes[members[0]].angle, mesh.angle)
+             and np.array_equal(meshes[members[0]].breakpoints, mesh.breakpoints)
+             and meshes[members[0]].revolutions == mesh.revolutions),
+            i,
         )
         groups.setdefault(key, []).append(i)
-    for members in groups.values():
-        first = meshes[members[0]]
-        values = np.stack([meshes[i].stiffness for i in members])
-        out[members] = _evaluate(first, values, flat)
-    return out.reshape(len(meshes), *theta.shape)
+    return list(groups.values())
 
 
 def _piecewise_mean(

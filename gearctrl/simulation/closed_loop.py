@@ -477,7 +477,8 @@ def input_output_response(
         def stepper_at(speed: float) -> tuple[Stepper, Augmented]:
             # substeps that suit a pinion turning at up to `speed` [Hz]; a hard run-up
             # that needs shorter ones is caught by the step check
-            longest = rule_substep(box, [mesh], max(speed, 1e-3 * box.input_speed))
+            longest = rule_substep(box, [mesh], max(speed, 1e-3 * box.input_speed),
+                                   point_values=ltv.law.point_values)
             return root.with_substep(longest if limit is None else min(longest, limit)), aug
 
         solution = ltv.law.solve(problem, stepper_at)

@@ -521,8 +521,8 @@ def simulate(
     displacement, velocity and acceleration outputs of ``theta1 .. theta_b`` are the
     vibration about the rigid rotation at constant speed (``y1``, ``y2`` and ``delta``
     have no rigid part). The method is exact to the accuracy of a fourth-order
-    commutator-free Magnus scheme on substeps of at most 5 us (on the baseline at up to
-    30 Hz, shorter beyond: ``max_substep``); see the module docstring
+    commutator-free Magnus scheme on substeps of at most 7.5 us (on the baseline at up
+    to 30 Hz, shorter beyond: ``max_substep``); see the module docstring
     and ``docs/simulation.md``.
 
     Parameters
@@ -557,7 +557,7 @@ def simulate(
         python-control's single-output responses do; True removes every axis of
         length 1 (of outputs and states), False none (``outputs`` is (n_outputs, n)).
     max_substep : float, optional
-        [s] A tighter bound on the substep than the default rule (5 us on the
+        [s] A tighter bound on the substep than the default rule (7.5 us on the
         baseline, shorter at speeds above 30 Hz and for a mesh mode above 6.6 kHz; see
         docs/simulation.md). Only ever shortens the substeps.
     step_check : bool, default True
@@ -613,17 +613,16 @@ def simulate(
     >>> round(float(force.mean())), round(box.static_mesh_force)  # carries M1 / R_b1
     (420, 420)
     >>> print(res.message)  # doctest: +NORMALIZE_WHITESPACE
-    step check: half the substeps change the accelerations by 3.6e-07 of their maximum
+    step check: half the substeps change the accelerations by 1.4e-07 of their maximum
     (target 1e-06)
 
     A transient from rest (the torques applied to the undeflected gearbox: every mode
-    starts at once) is harder on the steps than the steady state; at the rule's
-    substeps it is only just within the target (a record that is not is rerun with
-    shorter ones, and the message says so):
+    starts at once) is harder on the steps than the steady state (a record that misses
+    the target is rerun with shorter substeps, and the message says so):
 
     >>> res = simulate(box, mesh, duration=0.004, outputs="y1_ddot", steady_state=False)
     >>> print(res.message)  # doctest: +NORMALIZE_WHITESPACE
-    step check: half the substeps change the accelerations by 9.5e-07 of their maximum
+    step check: half the substeps change the accelerations by 3.7e-07 of their maximum
     (target 1e-06)
     """
     _, y, x, names, check = _refined(
@@ -753,7 +752,7 @@ def simulate_batch(
         output is simulated (``outputs`` (n_meshes, n)), True every axis of length 1,
         False none (``outputs`` (n_outputs, n_meshes, n)).
     max_substep : float, optional
-        [s] A tighter bound on the substep than the default rule (5 us on the
+        [s] A tighter bound on the substep than the default rule (7.5 us on the
         baseline, shorter at speeds above 30 Hz and for a mesh mode above 6.6 kHz; see
         docs/simulation.md). Only ever shortens the substeps.
     step_check : bool, default True
@@ -838,7 +837,7 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
     gear-tooth fault (``mesh.revolutions = n_gear / gcd(n_pinion, n_gear)``);
     ``z(t + T) = Phi z(t)`` for ``t`` a whole number of periods. It is the matrix
     whose spectral radius decides whether :func:`simulate` has a periodic steady state,
-    computed by the same maps (steps of at most 5 us, cut at the stiffness
+    computed by the same maps (steps of at most 7.5 us, cut at the stiffness
     jumps, see the module docstring). Its eigenvalues are the Floquet multipliers
     (see :func:`gearctrl.floquet`).
 
@@ -858,7 +857,7 @@ def monodromy(gearbox: Gearbox, mesh: MeshStiffness, *, fs: float | None = None)
     fs : float, optional
         [Hz] Build the period from the intervals between the sample instants of
         ``fs`` (the maps :func:`simulate` composes for its steady state at this rate).
-        Default: equal intervals of a few steps of at most 5 us. The result agrees
+        Default: equal intervals of a few steps of at most 7.5 us. The result agrees
         to the accuracy of the scheme either way.
 
     Returns

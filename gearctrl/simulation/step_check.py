@@ -1,6 +1,6 @@
 """The step check: is a record as accurate as the step rule promises?
 
-The substeps follow an empirical rule (5 us on the baseline, shorter at higher
+The substeps follow an empirical rule (7.5 us on the baseline, shorter at higher
 speeds and for a faster mesh mode; ``docs/simulation.md``), fitted to a family of
 designs. :func:`gearctrl.simulate`, :func:`gearctrl.simulate_batch` and
 :func:`gearctrl.input_output_response` therefore check every record: a window of
@@ -112,7 +112,7 @@ def check_max_substep(value: object) -> float:
     value = check_positive("max_substep", value)
     if value > 1e-3:
         raise ValueError(
-            f"max_substep is in seconds and bounds the substep (5 us by default); got "
+            f"max_substep is in seconds and bounds the substep (7.5 us by default); got "
             f"{value:g} s. Did you mean {value:g} us, i.e. max_substep={value * 1e-6:g}?"
         )
     return value

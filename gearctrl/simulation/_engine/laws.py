@@ -125,6 +125,10 @@ class MeshAngleLaw:
     speed_fixed: bool
     """The law meshes at ``input_speed`` whatever the pinion does: a record whose pinion
     leaves it is warned of (``MeshAngleWarning``)."""
+    point_values: bool
+    """Its steps read the stiffness at points along the angle trajectory, and take the
+    step rule's shorter share (``step_rule.POINT_VALUE_SHARE``); at the nominal speed
+    they take a curve's exact mean and trend over each step instead."""
 
 
 def _nominal_stiffness(mesh: MeshStiffness, speed: float, t: np.ndarray,
@@ -205,10 +209,10 @@ MESH_ANGLE_LAWS: dict[str, MeshAngleLaw] = {
     law.name: law for law in (
         MeshAngleLaw("nominal", "k(t) = mesh(2 pi input_speed t): the pinion at its "
                      "nominal constant speed", _nominal_stiffness, _solve_nominal, _no_gradient,
-                     False, True),
+                     False, True, False),
         MeshAngleLaw("pinion", "k = mesh(theta1): the pinion angle state, for any speed "
                      "trajectory", _pinion_stiffness, _solve_pinion, _pinion_gradient, True,
-                     False),
+                     False, True),
     )
 }
 """The mesh-angle laws by name."""

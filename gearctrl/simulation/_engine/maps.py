@@ -128,7 +128,7 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
     overrides = []
 
     # unsplit intervals: stiffness at 3 m Gauss nodes, then at a quarter and three
-    # quarters of the tail
+    # quarters of each tail part, then at each part's end
     regular = np.flatnonzero(~pieces.split)
     parts = pieces.tail_split
     n_nodes = NODES.size
@@ -138,11 +138,21 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
                 if tail else np.empty(0))
     offsets = np.concatenate([(np.arange(m)[:, None] + NODES[None, :]).ravel() * h, tail_mid,
                               tail_end])
-    k_reg = schedule.stiffness(pieces.starts[regular][:, None] + offsets[None, :],
-                               intervals[regular][:, None])
-    # a curve from samples: its exact mean and trend over each step and tail part
-    # (the schedule's line_values), which a kink inside them leaves at full order
+    # a curve that bends at its samples: its exact mean and trend over each step and
+    # tail part (the schedule's line_values), which a kink inside them leaves at full
+    # order; when every case is stepped so, only the tails' end values are point values
     line = getattr(schedule, "line_values", None)
+    all_lines = line is not None and bool(np.all(schedule.by_moments))
+    points = offsets[offsets.size - tail_end.size:] if all_lines else offsets
+    k_pt = (schedule.stiffness(pieces.starts[regular][:, None] + points[None, :],
+                               intervals[regular][:, None]) if points.size else None)
+    if all_lines:
+        k_reg = np.empty((n_case, regular.size, offsets.size))
+        if points.size:
+            k_reg[:, :, offsets.size - points.size:] = k_pt
+    else:
+        k_reg = k_pt
+    del k_pt
     if line is not None:
         n_c, n_r = k_reg.shape[:2]
         lo = pieces.starts[regular][:, None] + np.arange(m)[None, :] * h  # (n_reg, m)
@@ -190,10 +200,17 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
         ps, pl = pieces.piece_start, pieces.piece_length
         steps = kind == STEP
         # a step's value at its three Gauss nodes, a tail's at a quarter and three
-        # quarters of it (and its middle, unused: one array for both kinds)
+        # quarters of it and at its end (one array for both kinds)
         shares = np.where(steps[:, None], NODES[None, :], _TAIL_SHARES[None, :])
-        k_pc = schedule.stiffness(ps[:, None] + shares * pl[:, None],
-                                  intervals[owner][:, None])  # (C, n_pieces, 3)
+        if all_lines:  # only the tails' end values are point values
+            k_pc = np.empty((n_case, owner.size, shares.shape[1]))
+            tails = np.flatnonzero(~steps)
+            if tails.size:
+                k_pc[:, tails, -1] = schedule.stiffness(
+                    ps[tails] + _END_SHARE * pl[tails], intervals[owner][tails])
+        else:
+            k_pc = schedule.stiffness(ps[:, None] + shares * pl[:, None],
+                                      intervals[owner][:, None])  # (C, n_pieces, 3)
         if line is not None:
             for sel, at in ((steps, NODES), (~steps, TAIL_POINTS)):
                 if sel.any():

@@ -22,6 +22,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ...mesh import MeshStiffness, stiffness_of_many
+from ...mesh.curve import moments_of_many
 from .pieces import Cuts
 
 __all__ = ["Nominal", "Pinion", "Constant", "repeated_breaks", "quartic"]
@@ -35,6 +36,11 @@ sample spacing exceeds this share of the mean stiffness (``MeshStiffness.step_an
 jump, and a step across it, even with the curve's exact mean and trend, makes an
 error of the jump's size (the resampled baseline curve then needed 0.6 us substeps).
 Milder kinks (2e-3 for 4096 samples of five mesh harmonics) are soft cuts."""
+
+_BEND = 1e-12
+"""A curve whose slope changes anywhere inside its pieces by more than this share of
+its mean per sample spacing (``MeshStiffness.step_angles``' ``rtol``; round-off on a
+straight curve stays far below it) bends at its samples, and is stepped by moments."""
 
 
 def repeated_breaks(breaks: np.ndarray, jump: np.ndarray, lo: float, hi: float,
@@ -74,8 +80,10 @@ class Nominal:
     (:meth:`line_values`), which is what the step's fourth order rests on, so a kink
     inside a step costs no order and the steps keep their tabulated length; only the
     tail's map before a sample, whose stiff modes follow a bend within nanoseconds,
-    must not cross one. The curves of the energy method are smooth between their jumps
-    and keep point values.
+    must not cross one. A curve of the energy method bends at its samples too, a
+    little: it is stepped by moments as well, and its steps' error falls about twenty
+    times at the same substep. Only a curve that never bends (constant, or straight
+    between its jumps) keeps point values, which are then exact.
     """
 
     def __init__(self, meshes: Sequence[MeshStiffness], speed: float):
@@ -84,9 +92,9 @@ class Nominal:
         self.revolutions = math.lcm(*(int(m.revolutions) for m in self.meshes))
         self.cycle = self.speed / self.revolutions  # [Hz] of the curves' common period
         parts, jumps = [], []
-        # a curve with kinks among its cuts (one from samples) is stepped by moments:
-        # its mild kinks are soft cuts (pieces.Cuts), kept only near the samples
-        self.by_moments = np.array([m.step_angles().size > m.breakpoints.size
+        # a curve that bends at its samples is stepped by moments: its mild kinks are
+        # soft cuts (pieces.Cuts), kept only near the samples
+        self.by_moments = np.array([m.step_angles(rtol=_BEND).size > m.breakpoints.size
                                     for m in self.meshes], dtype=bool)
         hard = []
         for m, moments in zip(self.meshes, self.by_moments, strict=True):
@@ -130,9 +138,9 @@ class Nominal:
             return
         w = _TWO_PI * self.speed
         u = 2.0 * np.asarray(shares, dtype=float) - 1.0
-        for c in np.flatnonzero(self.by_moments):
-            mean, first = self.meshes[c].interval_moments(w * a, w * b)
-            k[c] = mean[..., None] + 3.0 * first[..., None] * u
+        cases = np.flatnonzero(self.by_moments)
+        mean, first = moments_of_many([self.meshes[c] for c in cases], w * a, w * b)
+        k[cases] = mean[..., None] + 3.0 * first[..., None] * u
 
     def cuts(self, starts: np.ndarray, step: float) -> Cuts:
         if not self.breaks.size:

@@ -6,12 +6,16 @@ measurements are in ``docs/numerical_notes.md``); every record then checks it
 The rule only has to be close: a substep too long costs a rerun, one too short costs
 time on every record.
 
-- ``MAX_SUBSTEP`` (5 us) up to ``SUBSTEP_SPEED`` (30 Hz): the stiff couplings set a
+- ``MAX_SUBSTEP`` (7.5 us) up to ``SUBSTEP_SPEED`` (30 Hz): the stiff couplings set a
   time scale of their own at low speeds;
 - above it a fixed angle of the pinion: the stiffness varies along the angle, so at a
   higher speed it varies faster in time;
 - shorter as ``(SUBSTEP_MESH_MODE / f)**2`` for a mesh mode above 6.6 kHz: the step
-  error grows with the mode that the stiffness variation drives.
+  error grows with the mode that the stiffness variation drives;
+- ``POINT_VALUE_SHARE`` (2/3) of all that for the pinion-angle law, whose steps read the
+  stiffness at points along the angle trajectory: at constant speed the steps take a
+  curve's exact mean and trend over each step instead, across the bends at its
+  samples, and are as accurate at the longer step.
 
 A curve from samples (kinks at every sample, steep ramps where jumps are smoothed) is
 cut at its steep ramps and sharpest kinks (``MeshStiffness.step_angles``; at constant
@@ -31,19 +35,25 @@ import scipy.linalg
 from ...gearbox import Gearbox
 from ...mesh import MeshStiffness
 
-__all__ = ["MAX_SUBSTEP", "SUBSTEP_SPEED", "SUBSTEP_MESH_MODE", "COARSE_SUBSTEPS",
+__all__ = ["MAX_SUBSTEP", "SUBSTEP_SPEED", "SUBSTEP_MESH_MODE", "POINT_VALUE_SHARE",
+           "COARSE_SUBSTEPS",
            "mesh_mode_frequency", "rule_substep", "coarse_intervals"]
 
-MAX_SUBSTEP = 1.0 / 200e3
+MAX_SUBSTEP = 7.5e-6
 """[s] Longest step at input speeds up to ``SUBSTEP_SPEED``."""
 
 SUBSTEP_SPEED = 30.0
 """[Hz] Above this input speed the longest step is a fixed pinion angle,
-``2 pi SUBSTEP_SPEED MAX_SUBSTEP`` (0.94 mrad), shrinking as ``1 / speed``."""
+``2 pi SUBSTEP_SPEED MAX_SUBSTEP`` (1.4 mrad), shrinking as ``1 / speed``."""
 
 SUBSTEP_MESH_MODE = 6600.0
 """[Hz] Above this frequency of the mesh mode the longest step shrinks as
 ``(SUBSTEP_MESH_MODE / f)**2``."""
+
+POINT_VALUE_SHARE = 2.0 / 3.0
+"""The share of the rule's step for steps that read the stiffness at points (the
+pinion-angle law): the step the rule had before steps at constant speed took the
+curve's exact mean and trend (5 us on the baseline)."""
 
 COARSE_SUBSTEPS = 8
 """Steps per interval of a period map over several revolutions (a hunting period):
@@ -62,12 +72,15 @@ def mesh_mode_frequency(gearbox: Gearbox, k: float) -> float:
     return math.sqrt(max(float(w2[np.argmax(share)]), 0.0)) / (2.0 * math.pi)
 
 
-def rule_substep(gearbox: Gearbox, meshes: Sequence[MeshStiffness], speed: float) -> float:
+def rule_substep(gearbox: Gearbox, meshes: Sequence[MeshStiffness], speed: float, *,
+                 point_values: bool = False) -> float:
     """[s] The rule's longest substep for ``gearbox`` with the curves ``meshes`` at
-    the pinion speed ``speed`` [Hz]."""
+    the pinion speed ``speed`` [Hz]; ``point_values``: for steps that read the
+    stiffness at points (the pinion-angle law)."""
     mode = max(mesh_mode_frequency(gearbox, m.mean) for m in meshes)
     return (MAX_SUBSTEP * min(1.0, SUBSTEP_SPEED / speed)
-            * min(1.0, (SUBSTEP_MESH_MODE / mode) ** 2))
+            * min(1.0, (SUBSTEP_MESH_MODE / mode) ** 2)
+            * (POINT_VALUE_SHARE if point_values else 1.0))
 
 
 def coarse_intervals(gearbox: Gearbox, meshes: Sequence[MeshStiffness]) -> int:
