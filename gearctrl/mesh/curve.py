@@ -483,37 +483,49 @@ class MeshStiffness:
 
     def _find_step_angles(self, rtol: float, max_change: float) -> np.ndarray:
         """:meth:`step_angles`, computed."""
+        if self.angle.size < 3:
+            return self.breakpoints.copy()
+        kink, parts = self._bends_and_ramps(max_change)
+        angle, period = self.angle, self.period
+        gap = np.diff(np.append(angle, angle[0] + period))  # [rad] to the next sample
+        steep = np.flatnonzero(parts > 1)
+        inside = [angle[i] + gap[i] * np.arange(1, parts[i]) / parts[i] for i in steep]
+        extra = np.mod(np.concatenate(inside), period) if inside else np.empty(0)
+        return np.unique(np.concatenate([self.breakpoints, angle[kink > rtol], extra]))
+
+    def _bends_and_ramps(self, max_change: float) -> tuple[np.ndarray, np.ndarray]:
+        """The bend at each sample (its slope change times the mean sample spacing, over
+        the mean stiffness; 0 next to a breakpoint) and the parts each segment's steep
+        ramp is cut into; the bends are kept (the frozen curve's every cut asks)."""
         angle, k = self.angle, self.stiffness
         n = angle.size
-        if n < 3:
-            return self.breakpoints.copy()
         # The curve is periodic: the segment after the last sample ends at the first sample
         # one period later.
         nxt = np.roll(np.arange(n), -1)
         period = self.period  # 2 pi, or the hunting period of a gear-tooth fault
-        gap = np.diff(np.append(angle, angle[0] + period))  # [rad] to the next sample
-        slope = (k[nxt] - k) / gap  # [N/m/rad] of the segment after each sample
-        # The jump of the slope at each sample is a kink of the piecewise-linear curve; times
-        # the mean sample spacing it is the stiffness error a step across it would make.
-        change = np.abs(slope - np.roll(slope, 1))  # at each sample
-        # a sample next to a breakpoint is no kink: the curve never interpolates across
-        # the jump, it extrapolates the piece's end segment up to it
         piece = _piece_index(angle, self.breakpoints) if self.breakpoints.size else None
-        if piece is not None:
-            inner = (piece == piece[nxt]) & (piece == piece[np.roll(np.arange(n), 1)])
-            change = np.where(inner, change, 0.0)
         mean = self.mean  # computed once: an exact integral over every piece
-        sharp = change * (period / n) > rtol * mean
-        # steep segments: equal parts with at most max_change of the mean between them
-        # A steep ramp is cut so that an adaptive stepper never sees more than max_change of
-        # the mean stiffness between two consecutive stop angles.
+        kink = self.__dict__.get("_bends")
+        if kink is None:
+            gap = np.diff(np.append(angle, angle[0] + period))  # [rad] to the next sample
+            slope = (k[nxt] - k) / gap  # [N/m/rad] of the segment after each sample
+            # The jump of the slope at each sample is a kink of the piecewise-linear
+            # curve; times the mean sample spacing it is the stiffness error a step
+            # across it would make.
+            change = np.abs(slope - np.roll(slope, 1))  # at each sample
+            # a sample next to a breakpoint is no kink: the curve never interpolates
+            # across the jump, it extrapolates the piece's end segment up to it
+            if piece is not None:
+                inner = (piece == piece[nxt]) & (piece == piece[np.roll(np.arange(n), 1)])
+                change = np.where(inner, change, 0.0)
+            kink = self.__dict__["_bends"] = _readonly(change * (period / n) / mean)
+        # steep segments: equal parts with at most max_change of the mean between them,
+        # so that an adaptive stepper never sees more than max_change of the mean
+        # stiffness between two consecutive stop angles
         parts = np.ceil(np.abs(k[nxt] - k) / (max_change * mean)).astype(int)
         if piece is not None:
             parts = np.where(piece == piece[nxt], parts, 1)  # no segment across a jump
-        steep = np.flatnonzero(parts > 1)
-        inside = [angle[i] + gap[i] * np.arange(1, parts[i]) / parts[i] for i in steep]
-        extra = np.mod(np.concatenate(inside), period) if inside else np.empty(0)
-        return np.unique(np.concatenate([self.breakpoints, angle[sharp], extra]))
+        return kink, parts
 
     @property
     def cracked_tooth_zone(self) -> tuple[float, float] | None:
