@@ -119,6 +119,24 @@ def test_the_pinion_law_takes_the_shorter_share_of_the_rule(box, cracked):
     assert [law.point_values for law in MESH_ANGLE_LAWS.values()] == [False, True]
 
 
+def test_the_warning_sizes_its_advice_by_how_the_estimate_fell():
+    """A record still off after its reruns: the warning's max_substep follows the order
+    at which the estimate fell (fourth order from 8e-5 at 5 us to 2e-6 at 2 us: about
+    1.4 us); where it did not fall (a floor no substep reaches, as a bend inside the
+    stiff tail once left), it says that shorter substeps will not help."""
+    with pytest.warns(StepAccuracyWarning) as fell:
+        step_check.report(2e-6, 2e-6, (8e-5, 5e-6))
+    assert "at the order 4.0 the estimate fell with, about max_substep=1.4e-06" in str(
+        fell[0].message)
+    with pytest.warns(StepAccuracyWarning) as flat:
+        step_check.report(3.2e-6, 0.95e-6, (3.3e-6, 2.5e-6))
+    text = str(flat[0].message)
+    assert "barely fell" in text and "will not meet the target" in text
+    assert "pass a shorter max_substep" not in text
+    with pytest.warns(StepAccuracyWarning, match="pass a shorter max_substep"):
+        step_check.report(2e-6, 5e-6, None)  # no rerun (MAX_REFINEMENTS = 0)
+
+
 def test_rule_that_stays_too_coarse_warns(box, cracked, monkeypatch):
     monkeypatch.setattr(step_rule, "MAX_SUBSTEP", 40e-6)
     monkeypatch.setattr(step_check, "MAX_REFINEMENTS", 0)

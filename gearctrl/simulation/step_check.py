@@ -196,10 +196,27 @@ def report(error: float | None, substep: float, first: tuple[float, float] | str
                  f"rule's {first[1] * 1e6:.3g} us left {first[0]:.1e})")
     if error <= STEP_TOLERANCE:
         return f"step check: {change}{rerun}"
-    message = (f"step check: {change}{rerun}; pass a shorter max_substep "
-               "(docs/simulation.md, 'Step length and the step check')")
+    message = f"step check: {change}{rerun}; {_advice(error, substep, first)}"
     warnings.warn(message, StepAccuracyWarning, stacklevel=stacklevel)
     return message
+
+
+def _advice(error: float, substep: float, first: tuple[float, float] | str | None) -> str:
+    """What to do about a record that misses the target: a shorter ``max_substep``,
+    sized by the order at which a rerun's estimate fell, or, where it did not fall,
+    not that (an error the substeps do not reach would survive any of them)."""
+    see = "(docs/simulation.md, 'Step length and the step check')"
+    if not isinstance(first, tuple) or not first[1] > substep or not first[0] > 0.0:
+        return f"pass a shorter max_substep {see}"
+    order = float(np.log(first[0] / error) / np.log(first[1] / substep))
+    if order < 0.5:
+        return (f"the estimate barely fell with the substeps ({first[0]:.1e} at "
+                f"{first[1] * 1e6:.3g} us), so shorter ones will not meet the target: an "
+                f"error they do not reach {see}")
+    # at the order it fell with, the rerun would aim at half the tolerance
+    needed = substep * (0.5 * STEP_TOLERANCE / error) ** (1.0 / order)
+    return (f"pass a shorter max_substep: at the order {order:.1f} the estimate fell "
+            f"with, about max_substep={needed:.2g} {see}")
 
 
 def __dir__() -> list[str]:
