@@ -146,14 +146,15 @@ class CrackCompliance:
         # the resultants are taken about the section through the crack's mouth
         self.half_width, self.section_height = start.half_thickness, start.height
         self.mouth = np.array([start.half_thickness, start.height])
-        root = critical_section(pair, wheel)
+        heights, half_thicknesses = neck_profile(pair, wheel)
         self.neck: tuple[np.ndarray, np.ndarray] | None = None
-        if root.height < start.height:
+        if heights.size:
             # the crack starts above the critical section (small wheels: high on the
             # fillet): the neck between them is part of the beam, the body begins at
             # the critical section
+            root = critical_section(pair, wheel)
             self.body_height, self.body_half_width = root.height, root.half_thickness
-            self.neck = neck_profile(pair, wheel)  # (heights, half thicknesses)
+            self.neck = (heights, half_thicknesses)
         else:
             self.body_height, self.body_half_width = start.height, start.half_thickness
         nu = crack.angle_rad

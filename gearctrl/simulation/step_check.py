@@ -145,13 +145,14 @@ def step_error(coarse: np.ndarray, fine: np.ndarray, scale: np.ndarray) -> float
     return float((np.abs(coarse - fine).max(axis=-1) / scale).max())
 
 
-def shorter_substep(substep: float, error: float) -> float:
+def shorter_substep(substep: float, error: float, order: float = 4.0) -> float:
     """[s] The substep for a rerun after an estimate ``error`` at ``substep`` [s].
 
-    Fourth order: the error scales as ``substep**4``. The rerun aims at half the
-    tolerance, a margin for the window's estimate (0.8 to 1.3 of the record's error).
+    The error scales as ``substep**order``, fourth order by default (the scheme's). The
+    rerun aims at half the tolerance, a margin for the window's estimate (0.8 to 1.3 of
+    the record's error).
     """
-    return substep * (0.5 * STEP_TOLERANCE / error) ** 0.25
+    return substep * (0.5 * STEP_TOLERANCE / error) ** (1.0 / order)
 
 
 def refined(run: Callable[[float | None], tuple[object, float | None, float]],
@@ -213,8 +214,7 @@ def _advice(error: float, substep: float, first: tuple[float, float] | str | Non
         return (f"the estimate barely fell with the substeps ({first[0]:.1e} at "
                 f"{first[1] * 1e6:.3g} us), so shorter ones will not meet the target: an "
                 f"error they do not reach {see}")
-    # at the order it fell with, the rerun would aim at half the tolerance
-    needed = substep * (0.5 * STEP_TOLERANCE / error) ** (1.0 / order)
+    needed = shorter_substep(substep, error, order)
     return (f"pass a shorter max_substep: at the order {order:.1f} the estimate fell "
             f"with, about max_substep={needed:.2g} {see}")
 

@@ -32,8 +32,8 @@ __all__ = ["MapSet", "build_maps", "TAIL_POINTS"]
 
 TAIL_POINTS = np.array([0.25, 0.75])
 """Where the stiffness is read in a piece of the tail's kind (shares of its length):
-the mean and the slope of these two values are the centre value and slope of a linear
-stiffness, which is all the first-order map needs."""
+the mean of these two values is the mean of a linear stiffness (the line's slope then
+comes from its value at the end, :data:`_END_SHARE`)."""
 
 _END_SHARE = 1.0 - 1e-6
 """Where a tail piece's end value is read (a share of its length): just inside it, on
@@ -143,16 +143,14 @@ def build_maps(a0: np.ndarray, a1: np.ndarray, pieces: Pieces, schedule: object,
     # order; when every case is stepped so, only the tails' end values are point values
     line = getattr(schedule, "line_values", None)
     all_lines = line is not None and bool(np.all(schedule.by_moments))
-    points = offsets[offsets.size - tail_end.size:] if all_lines else offsets
-    k_pt = (schedule.stiffness(pieces.starts[regular][:, None] + points[None, :],
-                               intervals[regular][:, None]) if points.size else None)
+    starts_reg = pieces.starts[regular][:, None]
     if all_lines:
         k_reg = np.empty((n_case, regular.size, offsets.size))
-        if points.size:
-            k_reg[:, :, offsets.size - points.size:] = k_pt
+        if tail:
+            k_reg[:, :, offsets.size - tail_end.size:] = schedule.stiffness(
+                starts_reg + tail_end[None, :], intervals[regular][:, None])
     else:
-        k_reg = k_pt
-    del k_pt
+        k_reg = schedule.stiffness(starts_reg + offsets[None, :], intervals[regular][:, None])
     if line is not None:
         n_c, n_r = k_reg.shape[:2]
         lo = pieces.starts[regular][:, None] + np.arange(m)[None, :] * h  # (n_reg, m)
